@@ -1,0 +1,78 @@
+"""Checks on user-supplied numbers, with messages that name the value and its range."""
+
+from __future__ import annotations
+
+import math
+from numbers import Real
+
+from .errors import InputError
+
+
+def check_real(
+    name: str,
+    value: object,
+    low: float = -math.inf,
+    high: float = math.inf,
+    *,
+    low_open: bool = False,
+    high_open: bool = False,
+    unit: str = "",
+) -> float:
+    """Return ``value`` as a float, or raise :class:`InputError`.
+
+    Parameters
+    ----------
+    name : str
+        Name of the quantity, as the user knows it (e.g. ``"payload.mass"``).
+    value : object
+        The value to check. Booleans and non-numbers are rejected; NaN and
+        infinities are rejected unless the range allows them (it never does
+        for an open infinite end).
+    low, high : float
+        Allowed range.
+    low_open, high_open : bool
+        Whether the ends are excluded.
+    unit : str
+        Unit shown in the message.
+
+    Returns
+    -------
+    float
+    """
+    rng = _range_text(low, high, low_open, high_open, unit)
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise InputError(f"{name} = {value!r} is not a number; allowed range {rng}")
+    x = float(value)
+    if not math.isfinite(x):
+        raise InputError(f"{name} = {x!r} is not finite; allowed range {rng}")
+    too_low = x <= low if low_open else x < low
+    too_high = x >= high if high_open else x > high
+    if too_low or too_high:
+        raise InputError(f"{name} = {x!r} is out of range; allowed range {rng}")
+    return x
+
+
+def check_int(name: str, value: object, low: int, high: int | None = None) -> int:
+    """Return ``value`` as an int in ``[low, high]``, or raise :class:`InputError`."""
+    rng = f"[{low}, {'inf' if high is None else high}]"
+    if isinstance(value, bool) or not isinstance(value, int):
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        else:
+            raise InputError(f"{name} = {value!r} is not a whole number; allowed range {rng}")
+    if value < low or (high is not None and value > high):
+        raise InputError(f"{name} = {value!r} is out of range; allowed range {rng}")
+    return int(value)
+
+
+def _range_text(low: float, high: float, low_open: bool, high_open: bool, unit: str) -> str:
+    lo = "(" if low_open or math.isinf(low) else "["
+    hi = ")" if high_open or math.isinf(high) else "]"
+    u = f" {unit}" if unit else ""
+    return f"{lo}{_fmt(low)}, {_fmt(high)}{hi}{u}"
+
+
+def _fmt(x: float) -> str:
+    if math.isinf(x):
+        return "-inf" if x < 0 else "inf"
+    return f"{x:g}"
