@@ -1,0 +1,117 @@
+"""Mesh files: binary STL, OBJ, PLY and GLB, serialised to bytes, then written atomically.
+
+Units and axes
+--------------
+* STL, OBJ and PLY hold the mesh as built by :mod:`export.mesh`: **metres,
+  Z up**, base pole at the origin. STL carries no unit at all; a CAD
+  program that assumes millimetres shows the balloon 1000x too small, so
+  scale by 1000 on import there. Coordinates are float32 in STL and PLY
+  (about 1e-5 m resolution on a 100 m balloon) and 8 decimals in OBJ.
+* GLB is **Y up** as the glTF 2.0 specification requires (and metres, which
+  glTF also requires): the mesh is rotated by -90 degrees about X before
+  export, ``(x, y, z) -> (x, z, -y)``. :data:`Z_UP_TO_Y_UP` is that
+  transform; apply its inverse to a reloaded GLB to get Z up back.
+* The binary STL header is 80 zero bytes; all four writers are deterministic
+  (same mesh, same bytes).
+* PLY also writes any ``face_attributes`` (e.g. the faceted mesh's ``gore``).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from trimesh.exchange import gltf, obj, ply, stl
+
+from envelope.errors import InputError
+
+from .atomic import write_bytes
+
+__all__ = [
+    "FORMATS",
+    "Z_UP_TO_Y_UP",
+    "glb_bytes",
+    "mesh_bytes",
+    "obj_bytes",
+    "ply_bytes",
+    "stl_bytes",
+    "write_mesh",
+]
+
+Z_UP_TO_Y_UP = np.array(
+    [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+)
+"""4x4 homogeneous rotation taking Z-up coordinates to glTF's Y-up ones."""
+
+
+def _check(mesh: object) -> trimesh.Trimesh:
+    if not isinstance(mesh, trimesh.Trimesh):
+        raise InputError(f"mesh must be a trimesh.Trimesh, got {type(mesh).__name__}")
+    return mesh
+
+
+def stl_bytes(mesh: trimesh.Trimesh) -> bytes:
+    """Binary STL of ``mesh``, in metres, Z up (STL itself has no units)."""
+    return bytes(stl.export_stl(_check(mesh)))
+
+
+def obj_bytes(mesh: trimesh.Trimesh) -> bytes:
+    """Wavefront OBJ (UTF-8 text) of ``mesh``, in metres, Z up, no normals or materials."""
+    text = obj.export_obj(_check(mesh), include_normals=False, include_texture=False)
+    return text.encode("utf-8")
+
+
+def ply_bytes(mesh: trimesh.Trimesh) -> bytes:
+    """Binary little-endian PLY of ``mesh``, in metres, Z up, with its face attributes."""
+    return bytes(ply.export_ply(_check(mesh), encoding="binary"))
+
+
+def glb_bytes(mesh: trimesh.Trimesh) -> bytes:
+    """Binary glTF 2.0 of ``mesh``, in metres, rotated to Y up per the glTF specification."""
+    y_up = _check(mesh).copy()
+    y_up.apply_transform(Z_UP_TO_Y_UP)
+    return bytes(gltf.export_glb(trimesh.Scene(y_up)))
+
+
+FORMATS = {".stl": stl_bytes, ".obj": obj_bytes, ".ply": ply_bytes, ".glb": glb_bytes}
+"""File suffix (lower case) to serialiser."""
+
+
+def mesh_bytes(mesh: trimesh.Trimesh, fmt: str) -> bytes:
+    """Serialise ``mesh`` as ``fmt`` (``"stl"``, ``"obj"``, ``"ply"`` or ``"glb"``)."""
+    key = "." + str(fmt).lower().lstrip(".")
+    if key not in FORMATS:
+        raise InputError(f"mesh format {fmt!r} is not one of {sorted(k[1:] for k in FORMATS)}")
+    return FORMATS[key](mesh)
+
+
+def write_mesh(mesh: trimesh.Trimesh, path: str | os.PathLike[str]) -> Path:
+    """Write ``mesh`` to ``path`` atomically, in the format its suffix names.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        Mesh in metres, Z up (as built by :mod:`export.mesh`).
+    path : path-like
+        Target file; suffix ``.stl``, ``.obj``, ``.ply`` or ``.glb`` (any case).
+
+    Returns
+    -------
+    Path
+        The path written.
+
+    Raises
+    ------
+    InputError
+        Unknown suffix or not a mesh. Nothing is written then.
+    """
+    path = Path(path)
+    data = mesh_bytes(mesh, path.suffix or "<none>")
+    return write_bytes(path, data)

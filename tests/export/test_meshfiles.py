@@ -1,0 +1,76 @@
+"""Mesh files: STL/OBJ/PLY/GLB round trips through trimesh, atomic and deterministic."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+from envelope.errors import InputError
+from export.mesh import facet, revolve
+from export.meshfiles import Z_UP_TO_Y_UP, mesh_bytes, stl_bytes, write_mesh
+
+SUFFIXES = (".stl", ".obj", ".ply", ".glb")
+
+
+@pytest.fixture
+def mesh(spheroid_meridian):
+    return revolve(spheroid_meridian, 24)
+
+
+@pytest.mark.parametrize("suffix", SUFFIXES)
+def test_round_trip_is_watertight_with_the_same_volume(tmp_path, mesh, suffix):
+    path = write_mesh(mesh, tmp_path / f"balloon{suffix}")
+    assert path.exists()
+    assert [p.name for p in tmp_path.iterdir()] == [path.name]  # no temporary left behind
+    back = trimesh.load(path, force="mesh")
+    assert len(back.vertices) == len(mesh.vertices)
+    assert len(back.faces) == len(mesh.faces)
+    assert back.is_watertight and back.is_winding_consistent
+    # float32 (STL, PLY, GLB) or 8-decimal (OBJ) coordinates
+    assert back.volume == pytest.approx(mesh.volume, rel=1e-6)
+    assert back.area == pytest.approx(mesh.area, rel=1e-6)
+
+
+def test_glb_is_y_up_and_rotates_back(tmp_path, mesh):
+    back = trimesh.load(write_mesh(mesh, tmp_path / "b.glb"), force="mesh")
+    height = mesh.bounds[1, 2] - mesh.bounds[0, 2]
+    assert back.bounds[1, 1] - back.bounds[0, 1] == pytest.approx(height, rel=1e-6)
+    back.apply_transform(np.linalg.inv(Z_UP_TO_Y_UP))
+    np.testing.assert_allclose(back.bounds, mesh.bounds, atol=1e-5)
+    assert back.volume == pytest.approx(mesh.volume, rel=1e-6)
+
+
+def test_stl_is_binary_in_metres(mesh):
+    data = stl_bytes(mesh)
+    assert len(data) == 84 + 50 * len(mesh.faces)
+    assert int.from_bytes(data[80:84], "little") == len(mesh.faces)
+    back = trimesh.load(trimesh.util.wrap_as_stream(data), file_type="stl", force="mesh")
+    np.testing.assert_allclose(back.bounds, mesh.bounds, atol=1e-5)
+
+
+def test_ply_keeps_the_gore_attribute(tmp_path, spheroid_meridian):
+    faceted = facet(spheroid_meridian, 7)
+    back = trimesh.load(write_mesh(faceted, tmp_path / "f.ply"), force="mesh", process=False)
+    # trimesh's PLY reader leaves unknown face properties in the raw element data
+    stored = back.metadata["_ply_raw"]["face"]["data"]["gore"]
+    np.testing.assert_array_equal(stored, faceted.face_attributes["gore"])
+
+
+@pytest.mark.parametrize("suffix", SUFFIXES)
+def test_bytes_are_deterministic(mesh, suffix):
+    assert mesh_bytes(mesh, suffix) == mesh_bytes(mesh.copy(), suffix)
+
+
+def test_unknown_suffix_writes_nothing(tmp_path, mesh):
+    for name in ("b.step", "b"):
+        with pytest.raises(InputError, match="format"):
+            write_mesh(mesh, tmp_path / name)
+    with pytest.raises(InputError):
+        write_mesh("not a mesh", tmp_path / "b.stl")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_suffix_case_is_ignored(tmp_path, mesh):
+    path = write_mesh(mesh, tmp_path / "B.STL")
+    assert path.read_bytes() == stl_bytes(mesh)
