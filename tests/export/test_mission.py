@@ -1,0 +1,282 @@
+"""Mission file: strict TOML parsing, documented keys, clear errors."""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from envelope import atmosphere
+from envelope.errors import InputError
+from export import mission as mi
+
+EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.toml"))
+
+SPEC_EXAMPLE = """
+name = "heavy-lift"
+[payload]
+mass = 2500.0                # kg, everything hung from the base fitting
+[envelope]
+areal_density = 0.0378       # kg/m^2, averaged film + load tapes + caps
+[float]
+altitude = 37200.0           # m
+gas = "helium"               # or "hydrogen"
+specific_buoyancy = 0.04916  # N/m^3, optional: fixes b at float instead
+                             # of atmosphere + gas (ascent still uses the
+                             # atmosphere for tau)
+[gores]
+count = 159                  # or film_width = 2.6 (m): choose the count
+seam_allowance = 0.012       # m, each long edge
+apex_fitting_radius = 0.6    # m
+base_fitting_radius = 0.3    # m
+[ascent]
+launch_altitude = 0.0        # m; reported altitudes from here to float
+"""
+
+MINIMAL = {"payload": {"mass": 100.0}, "envelope": {"areal_density": 0.02},
+           "float": {"altitude": 30000.0}}
+
+# key path -> values that must be rejected (besides NaN and +-inf for numbers)
+BAD_VALUES: dict[str, list[object]] = {
+    "payload.mass": [0.0, -1.0],
+    "envelope.areal_density": [0.0, -0.02],
+    "float.altitude": [0.0, -10.0, 86_000.1, 1e6],
+    "float.superheat": [-0.5, 101.0],
+    "float.specific_buoyancy": [0.0, -0.05, 13.0],
+    "gores.count": [2, 0, -5, 3.5],
+    "gores.film_width": [0.0, -2.6, 0.02],
+    "gores.seam_allowance": [-0.001],
+    "gores.apex_fitting_radius": [-0.1],
+    "gores.base_fitting_radius": [-0.1],
+    "gores.station_spacing": [0.0, -1.0],
+    "ascent.launch_altitude": [-1.0, 30_000.0, 31_000.0],
+    "ascent.steps": [1, 0, -3, 2.5, 100_000],
+}
+NUMERIC = [k.path for k in mi.MISSION_KEYS if k.type in ("number", "integer")]
+
+
+def with_value(path: str, value: object, base: dict | None = None) -> dict:
+    data = copy.deepcopy(MINIMAL if base is None else base)
+    sec, _, key = path.partition(".")
+    if key:
+        data.setdefault(sec, {})[key] = value
+    else:
+        data[sec] = value
+    return data
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+def test_every_example_loads(path: Path) -> None:
+    m = mi.load_mission(path)
+    assert m.name and m.payload.mass > 0
+    assert m.ascent_altitudes()[-1] == m.float.altitude
+    assert m.float.design_buoyancy() > 0
+    # every example documents every key it uses with a comment
+    for line in path.read_text().splitlines():
+        if "=" in line and not line.lstrip().startswith("#"):
+            assert "#" in line, line
+
+
+def test_examples_present() -> None:
+    names = {p.name for p in EXAMPLES}
+    assert {"light.toml", "heavy.toml"} <= names
+    light, heavy = mi.load_mission(EXAMPLES[0].parent / "light.toml"), mi.load_mission(
+        EXAMPLES[0].parent / "heavy.toml")
+    assert 50 <= light.payload.mass <= 200 and light.float.altitude == 30_000.0
+    assert heavy.payload.mass >= 2000 and 37_000 <= heavy.float.altitude <= 40_000
+
+
+def test_spec_example_meanings(tmp_path: Path) -> None:
+    f = tmp_path / "spec.toml"
+    f.write_text(SPEC_EXAMPLE)
+    m = mi.load_mission(f)
+    assert m.name == "heavy-lift"
+    assert m.payload.mass == 2500.0
+    assert m.envelope.areal_density == 0.0378
+    assert m.float.altitude == 37200.0 and m.float.gas == "helium"
+    assert m.float.superheat == 0.0
+    assert m.float.specific_buoyancy == 0.04916 and m.float.design_buoyancy() == 0.04916
+    assert m.gores.count == 159 and m.gores.film_width is None
+    assert m.gores.seam_allowance == 0.012
+    assert m.gores.apex_fitting_radius == 0.6 and m.gores.base_fitting_radius == 0.3
+    assert m.gores.width == "arc" and m.gores.station_spacing == 1.0
+    assert m.ascent.launch_altitude == 0.0 and m.ascent.steps == 24
+    np.testing.assert_allclose(m.ascent_altitudes(), np.linspace(0.0, 37200.0, 24))
+    assert mi.parse_mission(tomllib.loads(SPEC_EXAMPLE)) == m
+
+
+def test_defaults_of_minimal_mission() -> None:
+    m = mi.parse_mission(MINIMAL, source="/some/dir/balloon-a.toml")
+    assert m.name == "balloon-a"
+    assert mi.parse_mission(MINIMAL).name == "mission"
+    assert m.float.gas == "helium" and m.float.superheat == 0.0
+    assert m.float.specific_buoyancy is None
+    assert m.float.design_buoyancy() == atmosphere.specific_buoyancy(30000.0, "helium")
+    assert m.gores == mi.GoreSpec()
+    assert m.gores.count is None and m.gores.film_width == mi.DEFAULT_FILM_WIDTH
+    assert m.ascent == mi.AscentSpec(0.0, 24)
+    for spec in mi.MISSION_KEYS:  # documented defaults are the real defaults
+        sec, _, key = spec.path.partition(".")
+        if key and not spec.required and spec.default is not None:
+            assert getattr(getattr(m, sec), key) == spec.default, spec.path
+
+
+def test_hydrogen_and_superheat() -> None:
+    base = with_value("float.gas", "hydrogen")
+    m = mi.parse_mission(with_value("float.superheat", 10, base))
+    assert m.float.superheat == 10.0 and isinstance(m.float.superheat, float)
+    assert m.float.design_buoyancy() == atmosphere.specific_buoyancy(30000.0, "hydrogen", 10.0)
+
+
+def test_film_width_instead_of_count() -> None:
+    m = mi.parse_mission(with_value("gores.film_width", 1.2))
+    assert m.gores.film_width == 1.2 and m.gores.count is None
+    assert mi.parse_mission(with_value("gores.count", 3)).gores.count == 3
+
+
+def test_keys_table_is_complete() -> None:
+    paths = [k.path for k in mi.mission_keys()]
+    assert len(paths) == len(set(paths))
+    for path in ("name", "payload.mass", "envelope.areal_density", "float.altitude",
+                 "float.gas", "float.specific_buoyancy", "gores.count", "gores.film_width",
+                 "gores.seam_allowance", "gores.apex_fitting_radius",
+                 "gores.base_fitting_radius", "ascent.launch_altitude"):
+        assert path in paths
+    for k in mi.mission_keys():
+        assert k.type in ("string", "number", "integer") and k.meaning and k.allowed
+    md = mi.mission_keys_markdown()
+    assert md.count("\n") == len(paths) + 2
+    assert all(line.count("|") == 7 for line in md.splitlines())
+
+
+@pytest.mark.parametrize("path", ["colour", "payload.mas", "gores.cont", "float.gas_name",
+                                  "ascent.step", "envelope.thickness"])
+def test_unknown_key_is_named(path: str) -> None:
+    with pytest.raises(InputError, match=rf"<mission>: {path} is not a mission key; allowed"):
+        mi.parse_mission(with_value(path, 1.0))
+
+
+def test_unknown_nested_table_and_section_not_a_table() -> None:
+    with pytest.raises(InputError, match="gores.extra is not a mission key"):
+        mi.parse_mission(with_value("gores.extra", {"a": 1}))
+    with pytest.raises(InputError, match=r"payload = 5.0 must be a table"):
+        mi.parse_mission(with_value("payload", 5.0))
+
+
+@pytest.mark.parametrize("path", NUMERIC)
+@pytest.mark.parametrize("value", ["12", True, False, [1.0], {"v": 1.0}])
+def test_wrong_type_for_number(path: str, value: object) -> None:
+    with pytest.raises(InputError, match=rf"{path} = .* wrong type; expected a TOML"):
+        mi.parse_mission(with_value(path, value))
+
+
+@pytest.mark.parametrize("path", ["name", "float.gas", "gores.width"])
+@pytest.mark.parametrize("value", [1, 2.5, True, ["helium"]])
+def test_wrong_type_for_string(path: str, value: object) -> None:
+    with pytest.raises(InputError, match=rf"{path} = .* wrong type; expected a TOML string"):
+        mi.parse_mission(with_value(path, value))
+
+
+@pytest.mark.parametrize("path", NUMERIC)
+@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
+def test_non_finite_numbers_rejected(path: str, value: float) -> None:
+    with pytest.raises(InputError, match=rf"{path} = .*allowed"):
+        mi.parse_mission(with_value(path, value))
+
+
+@pytest.mark.parametrize("path,value", [(p, v) for p, vs in BAD_VALUES.items() for v in vs])
+def test_out_of_range_names_key_and_range(path: str, value: object) -> None:
+    # a number out of range, or a non-whole number for an integer key (a type error)
+    with pytest.raises(InputError, match=rf"{path} = .*allowed(: | range [\[(])"):
+        mi.parse_mission(with_value(path, value))
+
+
+def test_every_numeric_key_has_range_cases() -> None:
+    assert set(BAD_VALUES) == set(NUMERIC)
+
+
+@pytest.mark.parametrize("path,value", [("float.gas", "argon"), ("float.gas", "Helium"),
+                                        ("gores.width", "flat"), ("name", ""), ("name", "  ")])
+def test_bad_choice(path: str, value: str) -> None:
+    with pytest.raises(InputError, match=rf"{path} = .* not allowed; allowed"):
+        mi.parse_mission(with_value(path, value))
+
+
+def test_launch_at_or_above_float() -> None:
+    for h0 in (30_000.0, 30_000.5, 50_000.0):
+        with pytest.raises(InputError, match=r"ascent.launch_altitude.*float.altitude = 30000"):
+            mi.parse_mission(with_value("ascent.launch_altitude", h0))
+    m = mi.parse_mission(with_value("ascent.launch_altitude", 1500))
+    assert m.ascent_altitudes()[0] == 1500.0
+
+
+def test_count_and_film_width_together() -> None:
+    data = with_value("gores.film_width", 2.6, with_value("gores.count", 100))
+    with pytest.raises(InputError, match="gores.count and gores.film_width are both given"):
+        mi.parse_mission(data)
+
+
+def test_whole_float_count_accepted() -> None:
+    m = mi.parse_mission(with_value("gores.count", 12.0))
+    assert m.gores.count == 12 and isinstance(m.gores.count, int)
+
+
+def test_missing_required_key() -> None:
+    data = copy.deepcopy(MINIMAL)
+    del data["envelope"]
+    with pytest.raises(InputError, match="envelope.areal_density is missing; it is required"):
+        mi.parse_mission(data)
+    data = copy.deepcopy(MINIMAL)
+    del data["float"]["altitude"]
+    with pytest.raises(InputError, match="float.altitude is missing"):
+        mi.parse_mission(data)
+
+
+def test_missing_file(tmp_path: Path) -> None:
+    missing = tmp_path / "nope.toml"
+    with pytest.raises(InputError, match=r"mission file .*nope.toml.* does not exist"):
+        mi.load_mission(missing)
+    with pytest.raises(InputError, match="cannot be read"):
+        mi.load_mission(tmp_path)
+
+
+def test_broken_toml_gives_line_and_column(tmp_path: Path) -> None:
+    f = tmp_path / "broken.toml"
+    f.write_text('name = "x"\n[payload]\nmass = = 3\n')
+    with pytest.raises(InputError, match=r"broken.toml: not valid TOML: .*line 3, column"):
+        mi.load_mission(f)
+    f.write_bytes(b'name = "\xff"\n')
+    with pytest.raises(InputError, match="not UTF-8"):
+        mi.load_mission(f)
+
+
+def test_file_errors_carry_the_path(tmp_path: Path) -> None:
+    f = tmp_path / "bad.toml"
+    f.write_text(SPEC_EXAMPLE.replace("count = 159", "cont = 159"))
+    with pytest.raises(InputError, match=r"bad.toml: gores.cont is not a mission key"):
+        mi.load_mission(f)
+
+
+def test_example_mission_is_valid_and_plausible() -> None:
+    m = mi.example_mission()
+    assert m.payload.mass == 1000.0 and m.float.altitude == 36_000.0
+    assert m.float.gas == "helium"
+    assert 0.015 < m.envelope.areal_density < 0.03
+    b = m.float.design_buoyancy()
+    lam = (m.payload.mass * atmosphere.G0 / b) ** (1 / 3)
+    sigma = (2 * math.pi) ** (1 / 3) * m.envelope.areal_density * atmosphere.G0 / (b * lam)
+    assert 0.05 < sigma < 0.5 and 30 < lam < 100
+    assert mi.parse_mission(m.to_dict()) == m
+
+
+def test_specs_are_frozen_and_validate_directly() -> None:
+    m = mi.example_mission()
+    with pytest.raises(AttributeError):
+        m.payload.mass = 5.0  # type: ignore[misc]
+    with pytest.raises(InputError, match="payload.mass"):
+        mi.PayloadSpec(mass=-1.0)
+    assert isinstance(mi.PayloadSpec(mass=10).mass, float)
