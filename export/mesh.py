@@ -278,13 +278,20 @@ def segments_for_volume_tolerance(rel_tol: float, *, multiple_of: int = 1) -> in
     return m
 
 
-def check_mesh(mesh: trimesh.Trimesh) -> None:
+def check_mesh(mesh: trimesh.Trimesh, *, topology: bool = True) -> None:
     """Raise :class:`MeshError` unless ``mesh`` is a valid closed outward envelope.
 
-    Checks: finite vertices; no degenerate (zero-area) and no duplicate
-    faces; trimesh finds it watertight and winding-consistent; volume > 0;
-    manifold3d builds it (float32 vertices, uint32 indices) with status
-    ``NoError`` and genus 0.
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        Mesh to check, m.
+    topology : bool, optional
+        Geometry checks always run: finite vertices, no degenerate (zero-area)
+        faces, volume > 0. With ``topology=True`` (the default) also: no
+        duplicate faces, trimesh finds it watertight and winding-consistent,
+        and manifold3d builds it (float32 vertices, uint32 indices) with
+        status ``NoError`` and genus 0. ``False`` is only for new positions on
+        a faces array that already passed the full check (animation frames).
     """
     if len(mesh.faces) == 0:
         raise MeshError("mesh has no faces")
@@ -292,9 +299,12 @@ def check_mesh(mesh: trimesh.Trimesh) -> None:
         raise MeshError("mesh has non-finite vertices")
     bad = ~mesh.nondegenerate_faces()
     if bad.any():
-        raise MeshError(
-            f"mesh has {int(bad.sum())} degenerate faces, first {np.flatnonzero(bad)[0]}"
-        )
+        first = np.flatnonzero(bad)[0]
+        raise MeshError(f"mesh has {int(bad.sum())} degenerate faces, first {first}")
+    if not topology:
+        if not mesh.volume > 0.0:
+            raise MeshError(f"mesh volume is {mesh.volume!r} m^3, not > 0 (inside out?)")
+        return
     n_unique = len(mesh.unique_faces().nonzero()[0])
     if n_unique != len(mesh.faces):
         raise MeshError(f"mesh has {len(mesh.faces) - n_unique} duplicate faces")

@@ -1,0 +1,339 @@
+"""USD scene of the envelope: mesh, gore subsets, tendons, loads, and the ascent as animation.
+
+Stage layout (metersPerUnit = 1, upAxis Z, default prim ``/Balloon``)::
+
+    /Balloon                 Xform, kind component, the default prim
+    /Balloon/Envelope        Mesh: the smooth revolution (:func:`export.mesh.revolve`)
+        gore_000 ...         GeomSubset per gore, family "gore", familyType partition
+    /Balloon/Tendons         BasisCurves, linear: one curve per tendon, pole to pole
+
+The envelope's vertex primvars ``primvars:tendon_load`` (N per tendon,
+``2*pi*tension/N``) and ``primvars:pressure`` (differential pressure, Pa) hold
+the value at each vertex's station; the tendons carry ``tendon_load`` too.
+The tendon curves share their points with the envelope's vertices at the
+tendon azimuths ``2*pi*g/N``.
+
+Ascent frames are time samples: for each ``(time_code, meridian)`` the
+points, normals, extent and primvars of the mesh and of the curves are
+sampled at ``time_code`` with the topology of the design shape (so every
+frame meridian needs the design's station count). The default
+(non-time-sampled) values are the design shape, for viewers that ignore
+time. ``startTimeCode``/``endTimeCode`` span the frames, and
+``timeCodesPerSecond`` is set so the sequence plays in ``playback_seconds``.
+Using the altitude in metres as the time code is the intended use; frame
+numbers work as well.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from pxr import Gf, Kind, Sdf, Usd, UsdGeom, UsdValidation, Vt
+
+from envelope.errors import BalloonError, InputError
+from envelope.profile import Meridian
+from envelope.validate import check_int, check_real
+
+from .atomic import write_text
+from .mesh import MAX_SEGMENTS, check_mesh, gore_face_index, mesh_vertices, revolve
+
+__all__ = ["UsdError", "build_stage", "default_segments", "validate_stage", "write_usd"]
+
+ROOT = "/Balloon"
+ENVELOPE = ROOT + "/Envelope"
+TENDONS = ROOT + "/Tendons"
+FILM_COLOR = (0.92, 0.92, 0.96)
+
+
+class UsdError(BalloonError):
+    """The stage built failed usd-core's validators."""
+
+
+def default_segments(n_gores: int, at_least: int = 128) -> int:
+    """Smallest multiple of ``n_gores`` that is ``>= at_least``: the default ``segments``."""
+    n = check_int("n_gores", n_gores, 3, MAX_SEGMENTS)
+    return n * -(-check_int("at_least", at_least, 3) // n)
+
+
+def _vec3f(a: np.ndarray) -> Vt.Vec3fArray:
+    return Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(a, dtype=np.float32))
+
+
+def _floats(a: np.ndarray) -> Vt.FloatArray:
+    return Vt.FloatArray.FromNumpy(np.ascontiguousarray(a, dtype=np.float32))
+
+
+def _extent(points: np.ndarray, pad: float = 0.0) -> Vt.Vec3fArray:
+    p = np.asarray(points, dtype=np.float32)
+    return _vec3f(np.stack([p.min(axis=0) - pad, p.max(axis=0) + pad]))
+
+
+class _Shape:
+    """Arrays of one meridian on the shared topology (mesh and tendon curves)."""
+
+    def __init__(
+        self, meridian: Meridian, segments: int, n_gores: int, faces: np.ndarray | None = None
+    ) -> None:
+        if faces is None:  # the design: fully checked (watertight, outward, manifold)
+            mesh = revolve(meridian, segments)
+        else:  # a frame on the design's checked faces: only its geometry can fail
+            verts = mesh_vertices(meridian, segments)
+            mesh = trimesh.Trimesh(verts, faces, process=False, validate=False)
+            check_mesh(mesh, topology=False)
+        n, m = meridian.n_stations, segments
+        station = np.concatenate([[0], np.repeat(np.arange(1, n - 1), m), [n - 1]])
+        self.faces = mesh.faces
+        self.points = np.asarray(mesh.vertices, dtype=np.float32)
+        self.normals = np.asarray(mesh.vertex_normals, dtype=np.float32)
+        load = 2.0 * np.pi * meridian.tension / n_gores
+        self.load = load[station]
+        self.pressure = meridian.pressure[station]
+        ring = 1 + np.arange(n - 2)[None, :] * m + (np.arange(n_gores) * (m // n_gores))[:, None]
+        ends = np.broadcast_to([[0, mesh.vertices.shape[0] - 1]], (n_gores, 2))
+        idx = np.concatenate([ends[:, :1], ring, ends[:, 1:]], axis=1).ravel()
+        self.curve_points = self.points[idx]
+        self.curve_load = np.tile(load, n_gores)
+
+
+def _check_frames(
+    design: Meridian, frames: Sequence[tuple[float, Meridian]]
+) -> list[tuple[float, Meridian]]:
+    out: list[tuple[float, Meridian]] = []
+    for i, item in enumerate(frames):
+        try:
+            code, meridian = item
+        except (TypeError, ValueError):
+            raise InputError(f"frames[{i}] must be a (time_code, Meridian) pair") from None
+        code = check_real(f"frames[{i}] time code", code)
+        if out and code <= out[-1][0]:
+            raise InputError(
+                f"frames[{i}] time code = {code!r} must be greater than the previous "
+                f"{out[-1][0]!r} (strictly increasing)"
+            )
+        if not isinstance(meridian, Meridian):
+            raise InputError(f"frames[{i}] meridian must be a Meridian")
+        if meridian.n_stations != design.n_stations:
+            raise InputError(
+                f"frames[{i}] meridian has {meridian.n_stations} stations; it needs the "
+                f"design's {design.n_stations} (same topology in every frame)"
+            )
+        out.append((code, meridian))
+    return out
+
+
+def build_stage(
+    design: Meridian,
+    n_gores: int,
+    frames: Sequence[tuple[float, Meridian]] = (),
+    *,
+    segments: int | None = None,
+    tendon_width: float = 0.025,
+    playback_seconds: float = 10.0,
+) -> Usd.Stage:
+    """Build the in-memory stage described in the module docstring.
+
+    Parameters
+    ----------
+    design : Meridian
+        Design (float) shape: the default, non-animated geometry.
+    n_gores : int
+        Number of gores and tendons ``N`` (>= 3).
+    frames : sequence of (float, Meridian), optional
+        Ascent shapes with their time codes (e.g. altitude in m), strictly
+        increasing; each with the design's station count. May be empty.
+    segments : int, optional
+        Azimuthal segments ``M``, a multiple of ``n_gores``; default
+        :func:`default_segments` (the smallest multiple >= 128).
+    tendon_width : float, optional
+        Displayed tendon (load tape) width, m.
+    playback_seconds : float, optional
+        Length of the animation, s (sets ``timeCodesPerSecond``).
+
+    Returns
+    -------
+    Usd.Stage
+        Keep it in a variable while its prims are used.
+    """
+    n = check_int("n_gores", n_gores, 3, MAX_SEGMENTS)
+    m = default_segments(n) if segments is None else check_int("segments", segments, 3)
+    if m % n:
+        raise InputError(f"segments = {m} must be a multiple of n_gores = {n}")
+    width = check_real("tendon_width", tendon_width, 0.0, low_open=True, unit="m")
+    seconds = check_real("playback_seconds", playback_seconds, 0.0, low_open=True, unit="s")
+    if not isinstance(design, Meridian):
+        raise InputError(f"design must be a Meridian, got {type(design).__name__}")
+    frames = _check_frames(design, frames)
+    base = _Shape(design, m, n)
+    shapes = [(code, _Shape(mer, m, n, base.faces)) for code, mer in frames]
+
+    stage = Usd.Stage.CreateInMemory()
+    UsdGeom.SetStageMetersPerUnit(stage, UsdGeom.LinearUnits.meters)
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z)
+    root = UsdGeom.Xform.Define(stage, ROOT)
+    Usd.ModelAPI(root.GetPrim()).SetKind(Kind.Tokens.component)
+    stage.SetDefaultPrim(root.GetPrim())
+    if shapes:
+        first, last = shapes[0][0], shapes[-1][0]
+        stage.SetStartTimeCode(first)
+        stage.SetEndTimeCode(last)
+        if last > first:
+            stage.SetTimeCodesPerSecond((last - first) / seconds)
+            stage.SetFramesPerSecond(24.0)
+
+    mesh = UsdGeom.Mesh.Define(stage, ENVELOPE)
+    mesh.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)
+    mesh.CreateOrientationAttr(UsdGeom.Tokens.rightHanded)
+    mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(base.faces), 3, np.int32)))
+    mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(base.faces.astype(np.int32).ravel()))
+    mesh.SetNormalsInterpolation(UsdGeom.Tokens.vertex)
+    mesh.CreateDisplayColorPrimvar(UsdGeom.Tokens.constant).Set(
+        Vt.Vec3fArray([Gf.Vec3f(*FILM_COLOR)])
+    )
+    pv = UsdGeom.PrimvarsAPI(mesh)
+    load_pv = pv.CreatePrimvar("tendon_load", Sdf.ValueTypeNames.FloatArray, UsdGeom.Tokens.vertex)
+    pres_pv = pv.CreatePrimvar("pressure", Sdf.ValueTypeNames.FloatArray, UsdGeom.Tokens.vertex)
+    load_pv.GetAttr().SetDocumentation("Meridional load per tendon, N (2*pi*tension/N)")
+    pres_pv.GetAttr().SetDocumentation("Differential pressure, gas minus air, Pa")
+    mesh_attrs = (
+        mesh.CreatePointsAttr(),
+        mesh.CreateNormalsAttr(),
+        mesh.CreateExtentAttr(),
+        load_pv.GetAttr(),
+        pres_pv.GetAttr(),
+    )
+
+    digits = len(str(n - 1))
+    gores = gore_face_index(design.n_stations, m, n)
+    order = np.argsort(gores, kind="stable")
+    bounds = np.searchsorted(gores[order], np.arange(n + 1))
+    for g in range(n):
+        faces = Vt.IntArray.FromNumpy(order[bounds[g] : bounds[g + 1]].astype(np.int32))
+        UsdGeom.Subset.CreateGeomSubset(
+            mesh,
+            f"gore_{g:0{digits}d}",
+            UsdGeom.Tokens.face,
+            faces,
+            "gore",
+            UsdGeom.Tokens.partition,
+        )
+
+    curves = UsdGeom.BasisCurves.Define(stage, TENDONS)
+    curves.CreateTypeAttr(UsdGeom.Tokens.linear)
+    curves.CreateWrapAttr(UsdGeom.Tokens.nonperiodic)
+    curves.CreateCurveVertexCountsAttr(
+        Vt.IntArray.FromNumpy(np.full(n, design.n_stations, np.int32))
+    )
+    curves.CreateWidthsAttr(_floats(np.array([width])))
+    curves.SetWidthsInterpolation(UsdGeom.Tokens.constant)
+    curve_load = UsdGeom.PrimvarsAPI(curves).CreatePrimvar(
+        "tendon_load", Sdf.ValueTypeNames.FloatArray, UsdGeom.Tokens.vertex
+    )
+    curve_attrs = (curves.CreatePointsAttr(), curves.CreateExtentAttr(), curve_load.GetAttr())
+
+    for code, shape in [(Usd.TimeCode.Default(), base)] + shapes:
+        t = Usd.TimeCode(code) if not isinstance(code, Usd.TimeCode) else code
+        values = (
+            _vec3f(shape.points),
+            _vec3f(shape.normals),
+            _extent(shape.points),
+            _floats(shape.load),
+            _floats(shape.pressure),
+        )
+        for attr, value in zip(mesh_attrs, values, strict=True):
+            attr.Set(value, t)
+        values = (
+            _vec3f(shape.curve_points),
+            _extent(shape.curve_points, width / 2),
+            _floats(shape.curve_load),
+        )
+        for attr, value in zip(curve_attrs, values, strict=True):
+            attr.Set(value, t)
+    return stage
+
+
+def validate_stage(stage: Usd.Stage, *, include_warnings: bool = False) -> list[str]:
+    """Run every registered usd-core validator on ``stage``; return its messages.
+
+    Only errors are returned by default: the validators' warnings are advice
+    (about packaging, material bindings, ...) that a plain geometry scene may
+    legitimately not follow. ``include_warnings=True`` adds them, prefixed
+    with their type.
+
+    Returns
+    -------
+    list of str
+        Empty when the stage passes.
+    """
+    validators = UsdValidation.ValidationRegistry().GetOrLoadAllValidators()
+    found = UsdValidation.ValidationContext(validators).Validate(stage)
+    out = []
+    for err in found:
+        kind = err.GetType()
+        if kind == UsdValidation.ValidationErrorType.Error:
+            out.append(err.GetErrorAsString())
+        elif include_warnings and kind != UsdValidation.ValidationErrorType.None_:
+            out.append(f"{kind.displayName}: {err.GetErrorAsString()}")
+    return out
+
+
+def write_usd(
+    path: str | os.PathLike[str],
+    design: Meridian,
+    n_gores: int,
+    frames: Sequence[tuple[float, Meridian]] = (),
+    *,
+    segments: int | None = None,
+    tendon_width: float = 0.025,
+    playback_seconds: float = 10.0,
+) -> Path:
+    """Build, validate and atomically write the balloon stage to ``path``.
+
+    ``.usda`` is written as text; ``.usdc`` and ``.usd`` as crate (binary).
+    The bytes depend only on the inputs (no time stamps or paths). Parameters
+    are those of :func:`build_stage`.
+
+    Raises
+    ------
+    InputError
+        Bad input or suffix; nothing is written.
+    UsdError
+        The validators report errors; nothing is written.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".usda", ".usdc", ".usd"):
+        raise InputError(f"USD file suffix {path.suffix!r} is not one of .usda, .usdc, .usd")
+    stage = build_stage(
+        design,
+        n_gores,
+        frames,
+        segments=segments,
+        tendon_width=tendon_width,
+        playback_seconds=playback_seconds,
+    )
+    errors = validate_stage(stage)
+    if errors:
+        raise UsdError("USD validation failed: " + "; ".join(errors))
+    layer = stage.GetRootLayer()
+    if suffix == ".usda":
+        return write_text(path, layer.ExportToString())
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".usdc", dir=path.parent)
+    os.close(fd)
+    try:
+        if not layer.Export(tmp):
+            raise BalloonError(f"usd-core could not write {tmp}")
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    return path
