@@ -244,3 +244,19 @@ def test_check_mesh_rejects_broken_meshes(sphere_meridian):
     with pytest.raises(MeshError, match="degenerate"):
         check_mesh(trimesh.Trimesh(squashed, good.faces, process=False))
     assert issubclass(MeshError, BalloonError)
+
+
+def test_geometry_only_check_still_catches_bad_geometry(sphere_meridian):
+    good = revolve(sphere_meridian, 12)
+    holed = trimesh.Trimesh(good.vertices, good.faces[1:], process=False)
+    check_mesh(holed, topology=False)  # topology is the caller's promise here
+    with pytest.raises(MeshError, match="watertight"):
+        check_mesh(holed)
+    with pytest.raises(MeshError, match="volume"):
+        check_mesh(
+            trimesh.Trimesh(good.vertices, good.faces[:, ::-1], process=False), topology=False
+        )
+    nan = good.vertices.copy()
+    nan[4, 2] = np.nan
+    with pytest.raises(MeshError, match="non-finite"):
+        check_mesh(trimesh.Trimesh(nan, good.faces, process=False), topology=False)

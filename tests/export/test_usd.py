@@ -47,6 +47,7 @@ def test_stage_metadata(written):
     root = stage.GetDefaultPrim()
     assert root.GetPath() == "/Balloon" and root.IsA(UsdGeom.Xform)
     assert stage.GetStartTimeCode() == CODES[0] and stage.GetEndTimeCode() == CODES[-1]
+    assert stage.GetTimeCodesPerSecond() == pytest.approx((CODES[-1] - CODES[0]) / 10.0)
     assert validate_stage(stage) == []
 
 
