@@ -49,10 +49,10 @@ def check_pattern(pattern: object) -> GorePattern:
 
 
 def default_text_height(pattern: GorePattern) -> float:
-    """Station label height, mm: a quarter of the station spacing, at most 1/20 of the width."""
+    """Text height, mm: a quarter of the station spacing, at most 1/25 of the widest width."""
     st = pattern.station_x
     spacing = float(min(st[2] - st[1], pattern.length)) if st.size > 3 else pattern.length
-    return max(1.0, min(0.25 * spacing, 0.05 * pattern.max_finished_width) * MM)
+    return max(1.0, min(0.25 * spacing, 0.04 * pattern.max_finished_width) * MM)
 
 
 def title_lines(pattern: GorePattern, gore_index: int | None = None) -> list[str]:
@@ -113,8 +113,10 @@ def gore_document(pattern: GorePattern, *, gore_index: int | None = None,
         1-based gore number for the label ``GORE i OF N``; by default the
         label asks for N identical gores.
     text_height : float, optional
-        Station label height, mm (> 0); default :func:`default_text_height`.
-        The title block is 1.5 times as high.
+        Height of the station labels and the title block, mm (> 0); default
+        :func:`default_text_height`. Station labels run up the station line
+        from the centreline; the title block sits below the centreline just
+        past the widest station.
 
     Returns
     -------
@@ -139,14 +141,11 @@ def gore_document(pattern: GorePattern, *, gore_index: int | None = None,
             msp.add_line((sx, -hw), (sx, hw), dxfattribs={"layer": "STATIONS"})
         label = msp.add_text(station_label(float(s)), height=th, rotation=90.0,
                              dxfattribs={"layer": "TEXT"})
-        label.set_placement((sx + 0.2 * th, 0.0), align=TextEntityAlignment.BOTTOM_CENTER)
-    big = 1.5 * th
-    i_wide = int(abs(p.outline_half_width).argmax())
-    x0 = float(x[i_wide]) + 2.0 * th
+        label.set_placement((sx - 0.25 * th, 0.3 * th), align=TextEntityAlignment.LEFT)
+    x0 = float(x[int(h.argmax())]) + th
     for row, text in enumerate(title_lines(p, idx)):
-        t = msp.add_text(text, height=big, dxfattribs={"layer": "TEXT"})
-        t.set_placement((x0, 0.4 * float(h[i_wide]) - row * 1.6 * big),
-                        align=TextEntityAlignment.LEFT)
+        t = msp.add_text(text, height=th, dxfattribs={"layer": "TEXT"})
+        t.set_placement((x0, -(2.0 + 1.3 * row) * th), align=TextEntityAlignment.LEFT)
     return doc
 
 
