@@ -92,8 +92,9 @@ def fixed_metadata() -> Iterator[None]:
         ezdxf.options.write_fixed_meta_data_for_testing = old
 
 
-def _check_options(pattern: object, gore_index: int | None,
-                   text_height: float | None) -> tuple[GorePattern, int | None, float]:
+def check_drawing_options(pattern: object, gore_index: int | None,
+                          text_height: float | None) -> tuple[GorePattern, int | None, float]:
+    """Check the drawing options shared by DXF and SVG; return them with defaults filled."""
     p = check_pattern(pattern)
     idx = None if gore_index is None else check_int("gore_index", gore_index, 1, p.count)
     th = default_text_height(p) if text_height is None else check_real(
@@ -122,7 +123,7 @@ def gore_document(pattern: GorePattern, *, gore_index: int | None = None,
     -------
     ezdxf.document.Drawing
     """
-    p, idx, th = _check_options(pattern, gore_index, text_height)
+    p, idx, th = check_drawing_options(pattern, gore_index, text_height)
     with fixed_metadata():
         doc = ezdxf.new("R2010")
     doc.units = ezdxf.units.MM
