@@ -1,0 +1,77 @@
+"""CSV cutting table of a gore: the points a cutter marks at every station.
+
+One plain header row, then one row per station (the base trim, every
+``station_spacing`` metres of s, the apex trim), comma separated, ``\\n``
+line ends, metres with 6 decimals (1 um). Columns:
+
+``station``
+    1-based station number.
+``s_m``
+    Arc length along the meridian from the base pole, m (the station label).
+``x_m``
+    Distance along the gore's centreline from its base end (base trim), m:
+    where to measure from on the flat gore (``s_m - s_base``).
+``finished_half_width_m``
+    Half width of the finished gore (centreline to seal line) at ``x_m``, m.
+``cut_half_width_m``
+    Half width of the cut outline on the same station line, m. The cut edge
+    is the finished edge offset by the seam allowance along its normal, so
+    this is *not* finished + allowance where the edge is sloped; the cut edge
+    points are exactly ``(x_m, +/-cut_half_width_m)``, and they are vertices
+    of the CUT polyline in the DXF.
+``finished_width_m``, ``cut_width_m``
+    The full widths (twice the half widths), m.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+from pathlib import Path
+
+from export.atomic import write_text
+from export.dxf import check_pattern
+from gores.pattern import GorePattern
+
+COLUMNS = ("station", "s_m", "x_m", "finished_half_width_m", "cut_half_width_m",
+           "finished_width_m", "cut_width_m")
+
+
+def cutting_table_text(pattern: GorePattern) -> str:
+    """Serialise the cutting table of ``pattern`` to CSV text (see the module docstring).
+
+    Parameters
+    ----------
+    pattern : GorePattern
+        The gore pattern; one row per station, ``pattern.station_s.size`` rows.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    InputError
+        If ``pattern`` is not a :class:`GorePattern`.
+    """
+    p = check_pattern(pattern)
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(COLUMNS)
+    for i, (s, x, h, c) in enumerate(zip(p.station_s, p.station_x, p.station_half_width,
+                                         p.station_cut_half_width, strict=True)):
+        vals = (s, x, h, c, 2.0 * h, 2.0 * c)
+        writer.writerow([i + 1, *(f"{v:.6f}" for v in vals)])
+    return out.getvalue()
+
+
+def write_cutting_table(pattern: GorePattern, path: str | os.PathLike[str]) -> Path:
+    """Write the CSV cutting table to ``path`` atomically; nothing is written on error.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
+    return write_text(path, cutting_table_text(pattern))
