@@ -1,0 +1,251 @@
+"""Partially inflated (ascent) shapes by continuation from the design shape.
+
+Below float the same film (length ``l``, weight ``Lam*r_d(s)`` per unit arc)
+holds ``1/tau`` of the design volume. The unknowns are theta0 and the height
+``a`` of the base above the zero-pressure level. Near ``tau = 1`` the branch
+is almost vertical in the ``(tau, a)`` plane, so the solver walks it by
+pseudo-arclength continuation in the plane ``(a/l, ln tau)`` from the design
+point, and lands on each requested tau with a Newton solve at fixed tau.
+No parameters depend on Sigma or tau.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from .errors import ConvergenceError, InputError
+from .model import N_STATES
+from .shape import AscentShape, DesignShape, SolverDiagnostics
+from .system import Systems, solve
+from .validate import check_real
+
+#: Largest volume ratio accepted (the balloon at about 5 % of its float volume
+#: has tau = 20; 1000 is far below any launch).
+TAU_MAX = 1.0e4
+
+#: Continuation step in the scaled plane (a/l, ln tau): first, smallest, largest.
+_FIRST_STEP = 0.01
+_MIN_STEP = 1e-7
+_MAX_STEP = 2.0
+_MAX_STEPS = 2000
+_GROW = 2.0
+
+
+def solve_ascent(design: DesignShape, tau: float) -> AscentShape:
+    """Solve the partially inflated shape at volume ratio ``tau``.
+
+    Parameters
+    ----------
+    design : DesignShape
+        The fully inflated shape (its length and radius are reused).
+    tau : float
+        Volume ratio ``V_design / V``, in [1, TAU_MAX].
+
+    Returns
+    -------
+    AscentShape
+
+    Raises
+    ------
+    InputError
+        tau out of range or not a finite number.
+    ConvergenceError
+        The continuation could not reach tau.
+    """
+    return solve_ascent_series(design, [tau])[0]
+
+
+def solve_ascent_series(
+    design: DesignShape,
+    taus: Sequence[float],
+    progress: Callable[[int], None] | None = None,
+) -> tuple[AscentShape, ...]:
+    """Solve the ascent shapes for many tau in one warm-started continuation.
+
+    Parameters
+    ----------
+    design : DesignShape
+    taus : sequence of float, shape (m,)
+        Volume ratios in [1, TAU_MAX], in any order (duplicates allowed).
+    progress : callable, optional
+        Called with the number of shapes finished so far, after each one.
+
+    Returns
+    -------
+    tuple of AscentShape, shape (m,)
+        In the order of ``taus``.
+    """
+    if not isinstance(design, DesignShape):
+        raise InputError("solve_ascent needs the DesignShape returned by solve_design")
+    values = [check_real("tau", t, 1.0, TAU_MAX) for t in taus]
+    order = sorted(range(len(values)), key=values.__getitem__)
+    walker = _BranchWalker(design)
+    out: list[AscentShape | None] = [None] * len(values)
+    for done, i in enumerate(order, start=1):
+        out[i] = walker.reach(values[i])
+        if progress is not None:
+            progress(done)
+    return tuple(s for s in out if s is not None)
+
+
+class _BranchWalker:
+    """Walks the ascent branch of one design shape toward growing tau."""
+
+    def __init__(self, design: DesignShape) -> None:
+        self.design = design
+        self.systems: Systems = design.mesh_spec.systems()
+        mesh = self.systems.mesh
+        self.ns = N_STATES * mesh.n_points
+        self.r_d = design.design_radius[mesh.gauss_columns()]
+        # Current branch point [states..., a, ln tau] and the last few before it,
+        # each with its arclength coordinate in the scaled plane (a/l, ln tau).
+        self.point = np.concatenate((design.states.T.ravel(), [0.0, 0.0]))
+        self.history: list[tuple[float, np.ndarray]] = [(0.0, self.point)]
+        self.step = _FIRST_STEP
+        self.steps = 0
+
+    # -- geometry of the continuation plane ----------------------------------
+    def _plane(self, w: np.ndarray) -> np.ndarray:
+        return np.array([w[self.ns] / self.design.length, w[self.ns + 1]])
+
+    def _secant(self) -> np.ndarray | None:
+        """Unit secant (da/l, d ln tau) of the last step, or None before the first."""
+        if len(self.history) < 2:
+            return None
+        d = self._plane(self.history[-1][1]) - self._plane(self.history[-2][1])
+        return d / np.hypot(*d)
+
+    def _extrapolate(self, sigma: float) -> np.ndarray:
+        """Polynomial (up to quadratic) through the last points, at arclength ``sigma``."""
+        pts = self.history[-3:]
+        out = np.zeros_like(self.point)
+        for i, (si, wi) in enumerate(pts):
+            c = 1.0
+            for j, (sj, _) in enumerate(pts):
+                if j != i:
+                    c *= (sigma - sj) / (si - sj)
+            out += c * wi
+        return out
+
+    def _predict(self, ds: float) -> np.ndarray:
+        if len(self.history) < 2:
+            # Off the design point, the branch leaves toward negative a.
+            guess = self.point.copy()
+            guess[self.ns] -= ds * self.design.length
+            return guess
+        return self._extrapolate(self.history[-1][0] + ds)
+
+    def _predict_at(self, log_tau: float) -> np.ndarray:
+        """Predicted branch point where ln tau equals ``log_tau``."""
+        s0, w0 = self.history[-1]
+        s1, w1 = self.history[-2]
+        lt0, lt1 = w0[self.ns + 1], w1[self.ns + 1]
+        sigma = s0 + (log_tau - lt0) * (s0 - s1) / (lt0 - lt1)
+        if len(self.history) >= 3:
+            # Newton on the quadratic ln tau(sigma), from the secant estimate.
+            for _ in range(8):
+                h = 1e-6 * max(1.0, abs(sigma))
+                f = self._extrapolate(sigma)[self.ns + 1] - log_tau
+                df = (self._extrapolate(sigma + h)[self.ns + 1] - f - log_tau) / h
+                if df <= 0:
+                    break
+                sigma -= f / df
+        return self._extrapolate(sigma)
+
+    def _accept(self, new: np.ndarray) -> None:
+        ds = float(np.hypot(*(self._plane(new) - self._plane(self.point))))
+        self.history = self.history[-2:] + [(self.history[-1][0] + ds, new)]
+        self.point = new
+
+    # -- solves ----------------------------------------------------------------
+    def _arclength_step(self) -> bool:
+        secant = self._secant()
+        tangent = np.array([-1.0, 0.0]) if secant is None else secant
+        params = np.concatenate((
+            [self.design.lam, self.design.length], self.r_d, self.point[self.ns:],
+            [tangent[0] / self.design.length, tangent[1]], [self.step]))
+        sol, ok, iters, _ = solve(self.systems.arclength, self.systems.arclength_residual,
+                                  self._predict(self.step), params, tol=1e-6)
+        self.steps += 1
+        ok = ok and _is_physical(sol[:self.ns].reshape(-1, N_STATES).T)
+        # Only move forward in tau once past the first step: the branch is a graph over ln tau.
+        ok = ok and (secant is None or sol[self.ns + 1] > self.point[self.ns + 1] - 1e-12)
+        if ok:
+            self._accept(sol)
+            factor = _GROW if iters <= 4 else 1.2 if iters <= 5 else 0.7
+            self.step = min(self.step * factor, _MAX_STEP)
+        else:
+            self.step *= 0.5
+        return ok
+
+    def _fixed_tau(self, log_tau: float) -> tuple[np.ndarray, bool, int, float]:
+        """Newton at fixed tau from the branch's prediction there."""
+        guess = self._predict_at(log_tau)
+        params = np.concatenate(([self.design.lam, log_tau, self.design.length], self.r_d))
+        v = np.concatenate((guess[:self.ns], [guess[self.ns]]))
+        sol, ok, iters, res = solve(self.systems.ascent, self.systems.ascent_residual, v, params)
+        self.steps += 1
+        ok = ok and _is_physical(sol[:self.ns].reshape(-1, N_STATES).T)
+        return sol, ok, iters, res
+
+    def reach(self, tau: float) -> AscentShape:
+        """Walk on to ``tau`` (not below the current point) and solve there."""
+        start = time.perf_counter()
+        if tau == 1.0:
+            return self._shape(self.point[:self.ns], 0.0, 1.0, 0, 0.0, start)
+        target = math.log(tau)
+        while self.steps < _MAX_STEPS:
+            lt = self.point[self.ns + 1]
+            secant = self._secant()
+            if secant is not None and lt + self.step * secant[1] >= target:
+                # The target lies within the next step, or already behind the
+                # current point (a step may overshoot): the secant through the
+                # last two points predicts it, by extrapolation or interpolation.
+                sol, ok, iters, res = self._fixed_tau(target)
+                if ok:
+                    if target > lt:
+                        self._accept(np.concatenate((sol, [target])))
+                    return self._shape(sol[:self.ns], sol[self.ns], tau, iters, res, start)
+                if target <= lt:
+                    raise ConvergenceError(
+                        f"ascent shape for sigma = {self.design.sigma:g}, tau = {tau:g} did "
+                        "not converge between two solved branch points",
+                        {"continuation_steps": self.steps, "iterations": iters, "residual": res})
+                # Too far for one Newton solve: shorten the step and walk closer.
+                self.step = 0.5 * max((target - lt) / max(secant[1], 1e-12), _MIN_STEP)
+            if not self._arclength_step() and self.step < _MIN_STEP:
+                break
+        raise ConvergenceError(
+            f"ascent shape for sigma = {self.design.sigma:g}, tau = {tau:g} did not converge: "
+            f"continuation stalled at tau = {math.exp(self.point[self.ns + 1]):.6g}",
+            {"continuation_steps": self.steps, "step": self.step,
+             "reached_tau": math.exp(self.point[self.ns + 1]), "a": self.point[self.ns]})
+
+    def _shape(self, states: np.ndarray, a: float, tau: float, iters: int, res: float,
+               start: float) -> AscentShape:
+        x = states.reshape(-1, N_STATES).T
+        shape = AscentShape(
+            sigma=self.design.sigma, tau=tau, a=float(a), length=self.design.length,
+            mesh_spec=self.design.mesh_spec, states=x, design_radius=self.design.design_radius,
+            diagnostics=SolverDiagnostics("collocation-continuation", 0, "converged", iters, res))
+        diag = SolverDiagnostics(
+            "collocation-continuation", 0, "converged", iters, res,
+            force_balance=abs(shape.force_balance_error), continuation_steps=self.steps,
+            seconds=time.perf_counter() - start)
+        object.__setattr__(shape, "diagnostics", diag)
+        return shape
+
+
+def _is_physical(x: np.ndarray) -> bool:
+    """theta0 in [0, pi/2) (it tends to 0 as tau grows), r >= 0 and Q > 0 everywhere.
+
+    At large tau the film near the base hangs almost on the axis (r of order
+    theta0*s), where the polynomials may dip below zero by a discretisation
+    error; a wrong branch crosses the axis by far more than 1e-6 of r_max.
+    """
+    r_floor = -1e-6 * float(np.max(x[2]))
+    return bool(-1e-9 < x[0, 0] < math.pi / 2 and np.all(x[2] > r_floor) and np.all(x[1] > 0.0))

@@ -1,0 +1,154 @@
+"""Gauss-Legendre collocation on a mesh of the normalised arc ``t = s / l``.
+
+Each mesh interval ``[t_k, t_k + h_k]`` carries ``d + 1`` unknown states: one
+at its left node and one at each of its ``d`` Gauss-Legendre points. The state
+is the Lagrange polynomial through them; the ODE is enforced at the Gauss
+points and the polynomial's end value must equal the next interval's node.
+Gauss-Legendre collocation of degree ``d`` is of order ``2d`` at the nodes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.polynomial import legendre
+
+from .errors import InputError
+from .profile import readonly
+
+
+@dataclass(frozen=True)
+class CollocationMesh:
+    """A mesh of ``[0, 1]`` with its Gauss-Legendre collocation matrices.
+
+    Attributes
+    ----------
+    breaks : ndarray, shape (K + 1,)
+        Interval ends, from 0 to 1.
+    degree : int
+        Number of Gauss-Legendre points per interval, ``d``.
+    """
+
+    breaks: np.ndarray
+    degree: int = 4
+    #: Local points ``[0, c_1, ..., c_d]`` in [0, 1].
+    local: np.ndarray = field(init=False, repr=False)
+    #: ``C[j, i]``: derivative of basis ``j`` at local point ``i``, shape (d+1, d+1).
+    deriv: np.ndarray = field(init=False, repr=False)
+    #: ``D[j]``: value of basis ``j`` at the interval's right end, shape (d+1,).
+    end: np.ndarray = field(init=False, repr=False)
+    #: Gauss weights on [0, 1], shape (d,).
+    weights: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        b = readonly(self.breaks)
+        if b.ndim != 1 or b.size < 2 or b[0] != 0.0 or b[-1] != 1.0 or np.any(np.diff(b) <= 0):
+            raise InputError("mesh breaks must rise strictly from 0 to 1")
+        if not 1 <= self.degree <= 9:
+            raise InputError(f"collocation degree = {self.degree} is out of range; allowed [1, 9]")
+        x, w = legendre.leggauss(self.degree)
+        local = np.concatenate(([0.0], (x + 1.0) / 2.0))
+        d1 = self.degree + 1
+        deriv = np.empty((d1, d1))
+        end = np.empty(d1)
+        for j in range(d1):
+            basis = np.poly1d([1.0])
+            for m in range(d1):
+                if m != j:
+                    basis *= np.poly1d([1.0, -local[m]]) / (local[j] - local[m])
+            end[j] = basis(1.0)
+            deriv[j] = np.polyder(basis)(local)
+        object.__setattr__(self, "breaks", b)
+        object.__setattr__(self, "local", readonly(local))
+        object.__setattr__(self, "deriv", readonly(deriv))
+        object.__setattr__(self, "end", readonly(end))
+        object.__setattr__(self, "weights", readonly(w / 2.0))
+
+    @classmethod
+    def two_sided(cls, intervals: int, degree: int = 4, base_fraction: float = 0.25,
+                  base_ratio: float = 4.0, apex_ratio: float = 20.0) -> CollocationMesh:
+        """A mesh refined toward both poles.
+
+        The first ``base_fraction`` of the intervals grow geometrically away from
+        the base by ``base_ratio`` in all; the rest shrink geometrically toward the
+        apex by ``apex_ratio``. Why: just below float at large Sigma the film
+        bends sharply near the base, and at large tau the gas bubble shrinks into
+        the top few percent of the meridian.
+        """
+        nb = min(max(1, int(round(base_fraction * intervals))), intervals - 1)
+        na = intervals - nb
+        grow = base_ratio ** (np.arange(nb) / max(nb - 1, 1))
+        shrink = grow[-1] * apex_ratio ** (-np.arange(1, na + 1) / na)
+        h = np.concatenate((grow, shrink))
+        breaks = np.concatenate(([0.0], np.cumsum(h) / h.sum()))
+        breaks[-1] = 1.0
+        return cls(breaks, degree)
+
+    def refined(self) -> CollocationMesh:
+        """The same mesh with every interval halved."""
+        mid = 0.5 * (self.breaks[:-1] + self.breaks[1:])
+        b = np.empty(2 * self.intervals + 1)
+        b[0::2] = self.breaks
+        b[1::2] = mid
+        return CollocationMesh(b, self.degree)
+
+    @property
+    def intervals(self) -> int:
+        return int(self.breaks.size - 1)
+
+    @property
+    def widths(self) -> np.ndarray:
+        """Interval lengths ``h_k``, shape (K,)."""
+        return np.diff(self.breaks)
+
+    @property
+    def n_points(self) -> int:
+        """Number of state columns: ``K*(d+1) + 1`` (the last is the apex)."""
+        return self.intervals * (self.degree + 1) + 1
+
+    def point_t(self) -> np.ndarray:
+        """``t`` of every state column, shape (n_points,)."""
+        t = self.breaks[:-1, None] + self.widths[:, None] * self.local[None, :]
+        return np.concatenate((t.ravel(), [1.0]))
+
+    def gauss_columns(self) -> np.ndarray:
+        """Indices of the columns at Gauss points, shape (K*d,)."""
+        d1 = self.degree + 1
+        k = np.arange(self.intervals)[:, None] * d1
+        return (k + np.arange(1, d1)[None, :]).ravel()
+
+    def quadrature_weights(self) -> np.ndarray:
+        """Weights on the Gauss columns integrating over ``t`` in [0, 1], shape (K*d,)."""
+        return (self.widths[:, None] * self.weights[None, :]).ravel()
+
+    def evaluate(self, values: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """Evaluate the collocation polynomials at ``t``.
+
+        Parameters
+        ----------
+        values : ndarray, shape (m, n_points)
+            State columns as laid out by :meth:`point_t`.
+        t : ndarray, shape (n,)
+            Normalised arc positions in [0, 1].
+
+        Returns
+        -------
+        ndarray, shape (m, n)
+        """
+        t = np.clip(np.asarray(t, dtype=float), 0.0, 1.0)
+        k = np.clip(np.searchsorted(self.breaks, t, side="right") - 1, 0, self.intervals - 1)
+        u = (t - self.breaks[k]) / self.widths[k]
+        d1 = self.degree + 1
+        # Lagrange basis values at u for every requested point, shape (n, d+1).
+        basis = np.ones((t.size, d1))
+        for j in range(d1):
+            for m in range(d1):
+                if m != j:
+                    basis[:, j] *= (u - self.local[m]) / (self.local[j] - self.local[m])
+        cols = k[:, None] * d1 + np.arange(d1)[None, :]
+        out = np.einsum("mnj,nj->mn", values[:, cols], basis)
+        # The polynomial of the last interval reaches t = 1 exactly; use the stored
+        # apex column there so that boundary values are reproduced to the bit.
+        out[:, t == 1.0] = values[:, -1:]
+        return out

@@ -1,0 +1,139 @@
+"""The fully inflated (design) natural shape by direct collocation."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from scipy.integrate import cumulative_trapezoid
+from scipy.optimize import brentq
+
+from .collocation import CollocationMesh
+from .errors import ConvergenceError
+from .model import BASE_VERTICAL_TENSION, N_STATES, lam_from_sigma
+from .shape import DesignShape, SolverDiagnostics
+from .system import DEFAULT_MESH, MeshSpec, Systems, solve
+from .validate import check_real
+
+#: Largest Sigma accepted. The solver reaches Sigma = 4 with the default mesh;
+#: beyond that theta0 is within 0.1 degree of 90 and the shape is the elastica.
+SIGMA_MAX = 4.0
+
+
+def initial_guess(mesh: CollocationMesh, sigma: float) -> np.ndarray:
+    """A starting point for Newton that works for every Sigma in [0, SIGMA_MAX].
+
+    The tangent angle falls as ``theta0 - (theta0 + pi/2) * t**p`` with ``p``
+    chosen so the profile closes on the axis; ``theta0`` moves from 50 deg
+    (Sigma = 0) toward 90 deg (large Sigma); the length makes the guessed
+    profile obey the force balance ``V = 1 + Lam*A``, and Q follows from
+    ``dQ/ds = Lam*r*cos(theta)``.
+    """
+    lam = lam_from_sigma(sigma)
+    theta0 = math.radians(50.0 + 40.0 * (1.0 - math.exp(-1.5 * sigma)))
+    t = np.linspace(0.0, 1.0, 201)
+
+    def profile(p: float) -> np.ndarray:
+        return theta0 - (theta0 + math.pi / 2) * t**p
+
+    p = brentq(lambda p: np.trapezoid(np.sin(profile(p)), t), 1.0, 20.0, xtol=1e-6)
+    theta = profile(p)
+    r = cumulative_trapezoid(np.sin(theta), t, initial=0.0)
+    z = cumulative_trapezoid(np.cos(theta), t, initial=0.0)
+    v = np.trapezoid(math.pi * r**2 * np.cos(theta), t)
+    area = np.trapezoid(2.0 * math.pi * r, t)
+    roots = np.roots([v, -lam * area, 0.0, -1.0])
+    length = max(x.real for x in roots if abs(x.imag) < 1e-9 and x.real > 0)
+    q = BASE_VERTICAL_TENSION / math.cos(theta0) + lam * length**2 * cumulative_trapezoid(
+        r * np.cos(theta), t, initial=0.0)
+    tc = mesh.point_t()
+    x = np.vstack([np.interp(tc, t, theta), np.interp(tc, t, q),
+                   np.interp(tc, t, r) * length, np.interp(tc, t, z) * length])
+    return np.concatenate((x.T.ravel(), [length]))
+
+
+def _is_physical(x: np.ndarray) -> bool:
+    """A natural shape leaves the base outward (0 < theta0 < pi/2), keeps r >= 0 and Q > 0."""
+    theta0 = x[0, 0]
+    return bool(0.0 < theta0 < math.pi / 2 and np.all(x[2] > -1e-10) and np.all(x[1] > 0.0))
+
+
+def solve_design(sigma: float, *, mesh: MeshSpec = DEFAULT_MESH) -> DesignShape:
+    """Solve the fully inflated natural shape for shape factor Sigma.
+
+    Parameters
+    ----------
+    sigma : float
+        Smalley's shape factor, ``Sigma = (2*pi)**(1/3) * w / (b_d * lambda)``,
+        in [0, SIGMA_MAX].
+    mesh : MeshSpec
+        Collocation mesh; the default reaches 1e-9 in theta0 and l.
+
+    Returns
+    -------
+    DesignShape
+
+    Raises
+    ------
+    InputError
+        Sigma outside [0, SIGMA_MAX] or not a finite number.
+    ConvergenceError
+        Newton did not converge, also after continuation in Sigma from 0.
+    """
+    sigma = check_real("sigma", sigma, 0.0, SIGMA_MAX)
+    start = time.perf_counter()
+    systems = mesh.systems()
+    sol, ok, iters, res = _solve_from(systems, sigma, initial_guess(systems.mesh, sigma))
+    steps = 0
+    if not ok:
+        # Fallback: continue in Sigma from a solved smaller Sigma.
+        sol, ok, iters, res, steps = _continue_in_sigma(systems, sigma)
+    if not ok:
+        raise ConvergenceError(
+            f"design shape for sigma = {sigma:g} did not converge",
+            {"iterations": iters, "residual": res, "continuation_steps": steps})
+    return _design_shape(mesh, sigma, sol, iters, res, steps, time.perf_counter() - start)
+
+
+def _solve_from(systems: Systems, sigma: float,
+                guess: np.ndarray) -> tuple[np.ndarray, bool, int, float]:
+    lam = np.array([lam_from_sigma(sigma)])
+    sol, ok, iters, res = solve(systems.design, systems.design_residual, guess, lam)
+    ns = N_STATES * systems.mesh.n_points
+    ok = ok and _is_physical(sol[:ns].reshape(-1, N_STATES).T) and sol[ns] > 0
+    return sol, ok, iters, res
+
+
+def _continue_in_sigma(systems: Systems, sigma: float) -> tuple[np.ndarray, bool, int, float, int]:
+    """Natural continuation in Sigma from 0, with step halving on failure."""
+    base = 0.0
+    sol, ok, iters, res = _solve_from(systems, base, initial_guess(systems.mesh, base))
+    steps, step = 0, 0.25
+    while ok and base < sigma and steps < 200:
+        nxt = min(sigma, base + step)
+        cand, ok_n, iters, res = _solve_from(systems, nxt, sol)
+        steps += 1
+        if ok_n:
+            base, sol, step = nxt, cand, step * 1.5
+        else:
+            step *= 0.5
+            if step < 1e-4:
+                ok = False
+    ok = ok and base == sigma
+    return sol, ok, iters, res, steps
+
+
+def _design_shape(mesh: MeshSpec, sigma: float, sol: np.ndarray, iters: int, res: float,
+                  steps: int, seconds: float) -> DesignShape:
+    ns = N_STATES * mesh.systems().mesh.n_points
+    x = sol[:ns].reshape(-1, N_STATES).T
+    shape = DesignShape(
+        sigma=sigma, tau=1.0, a=0.0, length=float(sol[ns]), mesh_spec=mesh, states=x,
+        design_radius=x[2],
+        diagnostics=SolverDiagnostics("collocation-newton", 0, "converged", iters, res))
+    fb = abs(shape.force_balance_error)
+    diag = SolverDiagnostics("collocation-newton", 0, "converged", iters, res,
+                             force_balance=fb, continuation_steps=steps, seconds=seconds)
+    object.__setattr__(shape, "diagnostics", diag)
+    return shape

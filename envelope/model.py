@@ -1,0 +1,80 @@
+"""The natural-shape equations (SPEC section 2), written once for every solver.
+
+Nondimensional: force by the payload weight ``L``, length by
+``lambda = (L / b_d)**(1/3)``. The unknowns along the arc length ``s`` from the
+base are ``theta`` (tangent angle from the vertical axis), ``Q`` (meridional
+tension per radian of azimuth), ``r`` and ``z``.
+
+The right-hand side takes the math namespace ``xp`` (``numpy`` for scipy,
+``casadi`` for collocation) so that both solvers integrate the very same
+equations.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+#: ``(2*pi)**(1/3)``: Smalley's Sigma is ``Lam * TWO_PI_CBRT``.
+TWO_PI_CBRT = (2.0 * math.pi) ** (1.0 / 3.0)
+
+#: Vertical tension at the base, ``Q*cos(theta) = 1/(2*pi)``: the payload
+#: weight (1 in units of L) shared over the 2*pi radians of azimuth.
+BASE_VERTICAL_TENSION = 1.0 / (2.0 * math.pi)
+
+#: Number of states in the ODE: theta, Q, r, z.
+N_STATES = 4
+
+
+def lam_from_sigma(sigma: float) -> float:
+    """Film weight parameter ``Lam = w / (b_d * lambda) = Sigma / (2*pi)**(1/3)``."""
+    return sigma / TWO_PI_CBRT
+
+
+def shape_rhs(
+    theta: Any,
+    q: Any,
+    r: Any,
+    z: Any,
+    *,
+    lam: Any,
+    tau: Any,
+    a: Any,
+    r_d: Any,
+    xp: Any,
+) -> tuple[Any, Any, Any, Any]:
+    """Derivatives of ``(theta, Q, r, z)`` with respect to the arc length ``s``.
+
+    Parameters
+    ----------
+    theta, q, r, z : float, ndarray or casadi expression
+        State: tangent angle (rad), meridional tension per radian (units of L),
+        radius and height above the base (units of lambda).
+    lam : float
+        Film weight parameter ``Lam = Sigma / (2*pi)**(1/3)``.
+    tau : float
+        Volume ratio ``V_design / V`` (1 for the design shape).
+    a : float
+        Height of the base above the zero-pressure level (0 for the design).
+    r_d : same kind as ``r``
+        Radius of the design shape at the same arc length (``r`` itself for
+        the design shape): the film weight per unit arc is ``Lam * r_d``.
+    xp : module
+        ``numpy`` or ``casadi``, supplying ``sin`` and ``cos``.
+
+    Returns
+    -------
+    tuple
+        ``(dtheta/ds, dQ/ds, dr/ds, dz/ds)``.
+
+    Notes
+    -----
+    The ``1/Q`` form is used everywhere: ``Q`` stays positive along the whole
+    meridian, so it is regular at the apex where the vertical tension
+    ``M = Q*cos(theta)`` vanishes.
+    """
+    sin_t = xp.sin(theta)
+    cos_t = xp.cos(theta)
+    dtheta = -(tau * (z + a) * r + lam * r_d * sin_t) / q
+    dq = lam * r_d * cos_t
+    return dtheta, dq, sin_t, cos_t

@@ -1,0 +1,300 @@
+"""Result values of the shape solvers: immutable, with read-only arrays."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from .collocation import CollocationMesh
+from .errors import InputError
+from .model import lam_from_sigma
+from .profile import Meridian, readonly
+from .system import MeshSpec
+
+
+@dataclass(frozen=True)
+class SolverDiagnostics:
+    """How a solve went.
+
+    Attributes
+    ----------
+    method : str
+        Which solver produced the result.
+    status : int
+        0 converged; anything else is a failure (never returned in a shape).
+    message : str
+        Words for ``status``.
+    iterations : int
+        Newton iterations of the final solve.
+    residual : float
+        Max absolute residual of the collocation system at the solution.
+    force_balance : float
+        ``|tau*V - 1 - Lam*A_design|``: the vertical force balance error.
+    continuation_steps : int
+        Continuation steps taken to reach the result (0 for a direct solve).
+    seconds : float
+        Wall time of the solve.
+    """
+
+    method: str
+    status: int
+    message: str
+    iterations: int
+    residual: float
+    force_balance: float = math.nan
+    continuation_steps: int = 0
+    seconds: float = math.nan
+
+    def as_dict(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True)
+class ShapeSample:
+    """The meridian evaluated at stations, nondimensional (SPEC section 2).
+
+    Attributes
+    ----------
+    s, theta, Q, r, z, r_design : ndarray, shape (n,)
+        Arc length from the base, tangent angle (rad), meridional tension per
+        radian (units of L), radius, height above the base, and the design
+        radius at the same arc length (lengths in units of lambda).
+    """
+
+    s: np.ndarray
+    theta: np.ndarray
+    Q: np.ndarray
+    r: np.ndarray
+    z: np.ndarray
+    r_design: np.ndarray
+
+    def __post_init__(self) -> None:
+        for name in ("s", "theta", "Q", "r", "z", "r_design"):
+            object.__setattr__(self, name, readonly(getattr(self, name)))
+
+
+@dataclass(frozen=True)
+class Shape:
+    """A solved natural shape (design when ``tau == 1`` and ``a == 0``).
+
+    Lengths are in units of ``lambda = (L/b_d)**(1/3)``, forces in units of
+    the payload weight ``L``. The state is stored as the collocation solution
+    and evaluated from its polynomials on any grid (:meth:`sample`).
+
+    Attributes
+    ----------
+    sigma : float
+        Shape factor Sigma.
+    tau : float
+        Volume ratio ``V_design / V``.
+    a : float
+        Height of the base above the zero-pressure level (<= 0).
+    length : float
+        Meridian length l.
+    mesh_spec : MeshSpec
+        The collocation mesh of the normalised arc ``s / l`` (see :attr:`mesh`).
+    states : ndarray, shape (4, mesh.n_points)
+        theta, Q, r, z at the mesh's state columns.
+    design_radius : ndarray, shape (mesh.n_points,)
+        Design radius r_d at the same columns (equal to ``states[2]`` for a
+        design shape).
+    diagnostics : SolverDiagnostics
+    """
+
+    sigma: float
+    tau: float
+    a: float
+    length: float
+    mesh_spec: MeshSpec = field(repr=False)
+    states: np.ndarray = field(repr=False)
+    design_radius: np.ndarray = field(repr=False)
+    diagnostics: SolverDiagnostics = field(repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "states", readonly(self.states))
+        object.__setattr__(self, "design_radius", readonly(self.design_radius))
+
+    @property
+    def mesh(self) -> CollocationMesh:
+        """The collocation mesh the shape was solved on."""
+        return self.mesh_spec.systems().mesh
+
+    # -- scalars -------------------------------------------------------------
+    @property
+    def lam(self) -> float:
+        """Film weight parameter ``Lam = Sigma / (2*pi)**(1/3)``."""
+        return lam_from_sigma(self.sigma)
+
+    @property
+    def is_design(self) -> bool:
+        return self.tau == 1.0 and self.a == 0.0
+
+    @property
+    def theta0(self) -> float:
+        """Tangent angle at the base, rad."""
+        return float(self.states[0, 0])
+
+    @property
+    def tension_base(self) -> float:
+        """Q at the base (units of L per radian)."""
+        return float(self.states[1, 0])
+
+    @property
+    def tension_apex(self) -> float:
+        """Q at the apex (units of L per radian)."""
+        return float(self.states[1, -1])
+
+    @property
+    def height(self) -> float:
+        """Apex height above the base."""
+        return float(self.states[3, -1])
+
+    def _gauss(self) -> tuple[np.ndarray, np.ndarray]:
+        cols = self.mesh.gauss_columns()
+        return self.states[:, cols], self.mesh.quadrature_weights() * self.length
+
+    @cached_property
+    def area(self) -> float:
+        """Surface area of the envelope, ``integral 2*pi*r ds``."""
+        x, w = self._gauss()
+        return float(np.dot(w, 2.0 * math.pi * x[2]))
+
+    @cached_property
+    def design_area(self) -> float:
+        """Surface area of the design shape, ``integral 2*pi*r_d ds``."""
+        _, w = self._gauss()
+        return float(np.dot(w, 2.0 * math.pi * self.design_radius[self.mesh.gauss_columns()]))
+
+    @cached_property
+    def volume(self) -> float:
+        """Enclosed volume, ``integral pi*r**2*cos(theta) ds``."""
+        x, w = self._gauss()
+        return float(np.dot(w, math.pi * x[2] ** 2 * np.cos(x[0])))
+
+    @property
+    def force_balance_error(self) -> float:
+        """``tau*V - (1 + Lam*A_design)``; zero for an exact solution."""
+        return self.tau * self.volume - (1.0 + self.lam * self.design_area)
+
+    @cached_property
+    def _r_max(self) -> tuple[float, float, float]:
+        t = np.linspace(0.0, 1.0, 801)
+        r = self.mesh.evaluate(self.states[2:3], t)[0]
+        i = int(np.argmax(r))
+        lo, hi = t[max(i - 1, 0)], t[min(i + 1, t.size - 1)]
+        best = minimize_scalar(lambda u: -self.mesh.evaluate(self.states[2:3], np.array([u]))[0, 0],
+                               bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+        tm = float(best.x)
+        r_m, z_m = self.mesh.evaluate(self.states[2:4], np.array([tm]))[:, 0]
+        return tm * self.length, float(r_m), float(z_m)
+
+    @property
+    def r_max(self) -> float:
+        """Largest radius."""
+        return self._r_max[1]
+
+    @property
+    def z_at_r_max(self) -> float:
+        """Height of the largest radius above the base."""
+        return self._r_max[2]
+
+    @property
+    def s_at_r_max(self) -> float:
+        """Arc length of the largest radius."""
+        return self._r_max[0]
+
+    @property
+    def cross_section(self) -> float:
+        """Largest cross-section ``pi*r_max**2`` (ascent drag)."""
+        return math.pi * self.r_max ** 2
+
+    # -- arrays --------------------------------------------------------------
+    @property
+    def s(self) -> np.ndarray:
+        """Arc length at the state columns."""
+        return readonly(self.mesh.point_t() * self.length)
+
+    def sample(self, s: np.ndarray | int = 201) -> ShapeSample:
+        """Evaluate the solution at arc lengths ``s``.
+
+        Parameters
+        ----------
+        s : ndarray, shape (n,), or int
+            Arc lengths in [0, length]; an int n asks for n evenly spaced
+            stations from base to apex (both included).
+
+        Returns
+        -------
+        ShapeSample
+        """
+        if isinstance(s, (int, np.integer)):
+            if s < 2:
+                raise InputError(f"number of stations = {s} is out of range; allowed [2, inf)")
+            t = np.linspace(0.0, 1.0, int(s))
+        else:
+            t = np.asarray(s, dtype=float) / self.length
+            if t.ndim != 1 or np.any(t < -1e-12) or np.any(t > 1 + 1e-12):
+                raise InputError(f"arc lengths must lie in [0, {self.length:g}]")
+        values = np.vstack((self.states, self.design_radius[None, :]))
+        v = self.mesh.evaluate(values, t)
+        # The poles lie on the axis by the boundary conditions; make it exact.
+        v[2, t <= 0.0] = 0.0
+        v[2, t >= 1.0] = 0.0
+        v[4, t <= 0.0] = 0.0
+        v[4, t >= 1.0] = 0.0
+        return ShapeSample(t * self.length, v[0], v[1], v[2], v[3], v[4])
+
+    def meridian(self, length_scale: float, weight: float, specific_buoyancy: float,
+                 stations: int = 401) -> Meridian:
+        """The shape in SI units, for gores and export.
+
+        Parameters
+        ----------
+        length_scale : float
+            ``lambda``, m.
+        weight : float
+            Payload weight ``L``, N.
+        specific_buoyancy : float
+            ``b_d`` at float, N/m^3 (pressure is ``tau*b_d*lambda*(z + a)``).
+        stations : int
+            Number of stations, base to apex.
+        """
+        p = self.sample(stations)
+        pressure = self.tau * specific_buoyancy * length_scale * (p.z + self.a)
+        return Meridian(s=p.s * length_scale, r=p.r * length_scale, z=p.z * length_scale,
+                        theta=p.theta, tension=p.Q * weight, pressure=pressure)
+
+    def summary(self) -> dict[str, float]:
+        """The JSON object of SPEC section 7 (nondimensional)."""
+        return {
+            "sigma": self.sigma,
+            "tau": self.tau,
+            "theta0_deg": math.degrees(self.theta0),
+            "length": self.length,
+            "a": self.a,
+            "r_max": self.r_max,
+            "z_at_r_max": self.z_at_r_max,
+            "height": self.height,
+            "volume": self.volume,
+            "area": self.area,
+            "design_area": self.design_area,
+            "cross_section": self.cross_section,
+            "tension_base": self.tension_base,
+            "tension_apex": self.tension_apex,
+            "force_balance_error": self.force_balance_error,
+        }
+
+
+@dataclass(frozen=True)
+class DesignShape(Shape):
+    """The fully inflated shape at float (``tau = 1``, ``a = 0``, ``r_d = r``)."""
+
+
+@dataclass(frozen=True)
+class AscentShape(Shape):
+    """A partially inflated shape below float: ``tau > 1``, the design's length and ``r_d``."""

@@ -1,0 +1,195 @@
+"""The collocation equations as CasADi functions, built once per mesh.
+
+Three square systems share one set of collocation and continuity equations
+(:func:`_collocation_residual`) and differ in their unknowns:
+
+``design``
+    unknowns: states and the meridian length ``l``; parameter ``Lam``.
+``ascent``
+    unknowns: states and the base height ``a``; parameters ``Lam, ln tau, l, r_d``.
+``arclength``
+    unknowns: states, ``a`` and ``ln tau``; parameters ``Lam, l, r_d`` and the
+    pseudo-arclength step (previous point, tangent, step length).
+
+Each is solved with CasADi's Newton rootfinder: the system is square, and
+Newton on it was about 10x faster than IPOPT on the same equations (SPEC
+section 9), with no tuning. The linear solver is dense QR: on these systems
+(a few hundred unknowns) it measured faster than sparse LU.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from .collocation import CollocationMesh
+from .model import BASE_VERTICAL_TENSION, N_STATES, shape_rhs
+
+#: Newton settings: absolute tolerance on the scaled residual and an
+#: iteration cap so a failing solve ends quickly.
+NEWTON_ABSTOL = 1e-11
+NEWTON_MAX_ITER = 40
+#: Continuation steps are short; a Newton that has not converged by then is
+#: diverging, and a shorter step is cheaper than more iterations.
+STEP_MAX_ITER = 10
+#: Points between the requested tau only guide the walk; every reported shape
+#: is solved at fixed tau to NEWTON_ABSTOL.
+PATH_ABSTOL = 1e-7
+PATH_MAX_ITER = 6
+
+
+def _collocation_residual(
+    mesh: CollocationMesh, x: ca.SX, length: ca.SX, lam: ca.SX, tau: ca.SX, a: ca.SX, r_d: ca.SX
+) -> list[ca.SX]:
+    """Collocation and continuity equations, scaled by the interval width.
+
+    ``x`` is the (4, n_points) state matrix; ``r_d`` the design radius at the
+    Gauss columns (a row of length K*d).
+    """
+    d, d1 = mesh.degree, mesh.degree + 1
+    deriv = ca.DM(mesh.deriv[:, 1:])
+    end = ca.DM(mesh.end)
+    g = list(mesh.gauss_columns())
+    xg = x[:, g]
+    f = ca.vertcat(*shape_rhs(xg[0, :], xg[1, :], xg[2, :], xg[3, :],
+                              lam=lam, tau=tau, a=a, r_d=r_d, xp=ca))
+    res = []
+    for k, h in enumerate(mesh.widths):
+        xk = x[:, k * d1:(k + 1) * d1]
+        # Multiplying by h (rather than dividing the derivative by it) keeps the
+        # equations equally scaled on graded meshes.
+        res.append(ca.vec(xk @ deriv - float(h) * length * f[:, k * d:(k + 1) * d]))
+        res.append(xk @ end - x[:, (k + 1) * d1])
+    return res
+
+
+def _boundary_residual(x: ca.SX) -> list[ca.SX]:
+    """Base: r = z = 0 and Q cos(theta) = 1/(2 pi); apex: theta = -pi/2 and r = 0."""
+    return [x[2, 0], x[3, 0], x[1, 0] * ca.cos(x[0, 0]) - BASE_VERTICAL_TENSION,
+            x[0, -1] + math.pi / 2, x[2, -1]]
+
+
+def _newton(name: str, unknowns: ca.SX, params: ca.SX, residual: ca.SX,
+            max_iter: int, abstol: float = 0.0) -> ca.Function:
+    g = ca.Function(f"{name}_residual", [unknowns, params], [residual])
+    return ca.rootfinder(name, "newton", g, {
+        "abstol": abstol or NEWTON_ABSTOL,
+        "max_iter": max_iter,
+        "linear_solver": "qr",
+        "error_on_fail": False,
+        # A rejected trial point is handled by the caller (step halving), not printed.
+        "show_eval_warnings": False,
+    })
+
+
+@dataclass(frozen=True)
+class Systems:
+    """The compiled residual functions and Newton solvers of one mesh."""
+
+    mesh: CollocationMesh
+    design: ca.Function
+    design_residual: ca.Function
+    ascent: ca.Function
+    ascent_residual: ca.Function
+    arclength: ca.Function
+    arclength_residual: ca.Function
+
+
+@dataclass(frozen=True)
+class MeshSpec:
+    """Collocation mesh settings, shared by the design and ascent solvers.
+
+    The default (40 intervals of degree 4, refined toward both poles, see
+    :meth:`CollocationMesh.two_sided`) holds theta0, l and a to 2e-8 of a
+    mesh four times finer over Sigma 0-3 and tau 1-1000. The ascent shapes
+    are solved on their design's mesh, so r_d at the collocation points is
+    the design solution itself.
+    """
+
+    intervals: int = 40
+    degree: int = 4
+    base_fraction: float = 0.25
+    base_ratio: float = 4.0
+    apex_ratio: float = 20.0
+
+    def build(self) -> CollocationMesh:
+        return CollocationMesh.two_sided(self.intervals, self.degree, self.base_fraction,
+                                         self.base_ratio, self.apex_ratio)
+
+    def systems(self) -> Systems:
+        """The compiled systems of this mesh (built on first use, then cached)."""
+        return build_systems(self)
+
+    def refined(self, factor: int = 2) -> MeshSpec:
+        """``factor`` times the intervals with the same grading, for convergence checks."""
+        return MeshSpec(factor * self.intervals, self.degree, self.base_fraction,
+                        self.base_ratio, self.apex_ratio)
+
+
+DEFAULT_MESH = MeshSpec()
+
+
+@lru_cache(maxsize=8)
+def build_systems(spec: MeshSpec) -> Systems:
+    """Build (once per mesh, then cached) the three systems of a mesh."""
+    mesh = spec.build()
+    n = mesh.n_points
+    ns = N_STATES * n
+    g = list(mesh.gauss_columns())
+    lam = ca.SX.sym("lam")
+
+    # Design: r_d is r itself, tau = 1, a = 0, the length is unknown.
+    u = ca.SX.sym("u", ns + 1)
+    x = ca.reshape(u[:ns], N_STATES, n)
+    res = _collocation_residual(mesh, x, u[ns], lam, 1.0, 0.0, x[2, g])
+    design_res = ca.vertcat(*res, *_boundary_residual(x))
+
+    # Ascent at a given tau: the length and r_d are those of the design.
+    v = ca.SX.sym("v", ns + 1)
+    xa = ca.reshape(v[:ns], N_STATES, n)
+    length = ca.SX.sym("l")
+    log_tau = ca.SX.sym("log_tau")
+    r_d = ca.SX.sym("r_d", 1, len(g))
+    res = _collocation_residual(mesh, xa, length, lam, ca.exp(log_tau), v[ns], r_d)
+    ascent_res = ca.vertcat(*res, *_boundary_residual(xa))
+    ascent_p = ca.vertcat(lam, log_tau, length, r_d.T)
+
+    # Pseudo-arclength in the plane (a, ln tau): ln tau is an unknown too.
+    w = ca.SX.sym("w", ns + 2)
+    xc = ca.reshape(w[:ns], N_STATES, n)
+    a_c, lt_c = w[ns], w[ns + 1]
+    prev = ca.SX.sym("prev", 2)
+    tangent = ca.SX.sym("tangent", 2)
+    step = ca.SX.sym("step")
+    res = _collocation_residual(mesh, xc, length, lam, ca.exp(lt_c), a_c, r_d)
+    arc_eq = tangent[0] * (a_c - prev[0]) + tangent[1] * (lt_c - prev[1]) - step
+    arc_res = ca.vertcat(*res, *_boundary_residual(xc), arc_eq)
+    arc_p = ca.vertcat(lam, length, r_d.T, prev, tangent, step)
+
+    return Systems(
+        mesh=mesh,
+        design=_newton("design", u, lam, design_res, NEWTON_MAX_ITER),
+        design_residual=ca.Function("design_res", [u, lam], [design_res]),
+        ascent=_newton("ascent", v, ascent_p, ascent_res, STEP_MAX_ITER),
+        ascent_residual=ca.Function("ascent_res", [v, ascent_p], [ascent_res]),
+        arclength=_newton("arclength", w, arc_p, arc_res, PATH_MAX_ITER, PATH_ABSTOL),
+        arclength_residual=ca.Function("arc_res", [w, arc_p], [arc_res]),
+    )
+
+
+def solve(fn: ca.Function, residual: ca.Function, guess: np.ndarray,
+          params: np.ndarray, tol: float = 1e-9) -> tuple[np.ndarray, bool, int, float]:
+    """Run one Newton solve; return (solution, converged, iterations, max |residual|).
+
+    Converged means CasADi reports success and the residual, evaluated
+    afresh at the solution, is finite and below ``tol``.
+    """
+    sol = np.asarray(fn(guess, params)).ravel()
+    stats = fn.stats()
+    res = float(np.max(np.abs(np.asarray(residual(sol, params)))))
+    ok = bool(stats.get("success", False)) and bool(np.all(np.isfinite(sol))) and res < tol
+    return sol, ok, int(stats.get("iter_count", -1)), res
