@@ -1,0 +1,313 @@
+"""Dimensional sizing (SPEC section 3): from payload, film and float to metres and newtons.
+
+The numerical core is unit-free (:mod:`envelope.design`, :mod:`envelope.ascent`);
+this module is the SI boundary. Scales: force by the payload weight
+``L = m*g``, length by ``lambda = (L/b_d)**(1/3)``; ``Sigma = (2*pi)**(1/3) *
+w/(b_d*lambda)`` with the film weight per area ``w = areal_density*g``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import atmosphere
+from .ascent import solve_ascent_series
+from .design import SIGMA_MAX, solve_design
+from .errors import InputError
+from .model import TWO_PI_CBRT
+from .profile import Meridian
+from .shape import AscentShape, DesignShape, Shape
+from .validate import check_real
+
+G0 = atmosphere.G0
+
+
+def shape_factor(payload_mass: float, areal_density: float, specific_buoyancy: float) -> float:
+    """Smalley's Sigma from SI inputs.
+
+    Parameters
+    ----------
+    payload_mass : float
+        Suspended mass, kg.
+    areal_density : float
+        Averaged envelope areal density, kg/m^2.
+    specific_buoyancy : float
+        b_d at float, N/m^3.
+    """
+    weight = payload_mass * G0
+    lam_m = (weight / specific_buoyancy) ** (1.0 / 3.0)
+    return TWO_PI_CBRT * areal_density * G0 / (specific_buoyancy * lam_m)
+
+
+@dataclass(frozen=True)
+class SizedBalloon:
+    """A design shape in SI units.
+
+    Attributes
+    ----------
+    payload_mass : float
+        kg.
+    areal_density : float
+        kg/m^2, averaged film + load tapes + caps.
+    specific_buoyancy : float
+        b_d at float, N/m^3.
+    float_altitude : float or None
+        m; None when only b_d was given.
+    gas : str
+        Lift gas name.
+    superheat : float
+        Gas superheat at float, K.
+    design : DesignShape
+        The nondimensional design shape.
+    """
+
+    payload_mass: float
+    areal_density: float
+    specific_buoyancy: float
+    float_altitude: float | None
+    gas: str
+    superheat: float
+    design: DesignShape = field(repr=False)
+
+    @property
+    def weight(self) -> float:
+        """Payload weight L, N."""
+        return self.payload_mass * G0
+
+    @property
+    def length_scale(self) -> float:
+        """lambda = (L/b_d)^(1/3), m."""
+        return (self.weight / self.specific_buoyancy) ** (1.0 / 3.0)
+
+    @property
+    def sigma(self) -> float:
+        return self.design.sigma
+
+    @property
+    def volume(self) -> float:
+        """Design (float) volume, m^3."""
+        return self.design.volume * self.length_scale**3
+
+    @property
+    def area(self) -> float:
+        """Envelope surface area, m^2."""
+        return self.design.area * self.length_scale**2
+
+    @property
+    def meridian_length(self) -> float:
+        """Meridian (gore) length, base to apex, m."""
+        return self.design.length * self.length_scale
+
+    @property
+    def height(self) -> float:
+        """Height of the inflated envelope, base to apex, m."""
+        return self.design.height * self.length_scale
+
+    @property
+    def diameter(self) -> float:
+        """Largest diameter at float, m."""
+        return 2.0 * self.design.r_max * self.length_scale
+
+    @property
+    def film_mass(self) -> float:
+        """Envelope mass, areal density times surface area, kg."""
+        return self.areal_density * self.area
+
+    @property
+    def gross_lift(self) -> float:
+        """Gross lift at float, b_d*V, N (payload plus film weight, by force balance)."""
+        return self.specific_buoyancy * self.volume
+
+    @property
+    def gas_mass(self) -> float:
+        """Lift gas mass at float, kg (NaN when no float altitude is known)."""
+        if self.float_altitude is None:
+            return math.nan
+        rho = atmosphere.gas_density(self.float_altitude, self.gas, self.superheat)
+        return float(rho) * self.volume
+
+    def meridian(self, shape: Shape | None = None, stations: int = 401) -> Meridian:
+        """The design shape (or an ascent shape of it) in SI units."""
+        return (shape or self.design).meridian(self.length_scale, self.weight,
+                                               self.specific_buoyancy, stations)
+
+    def summary(self) -> dict[str, float | str | None]:
+        """Figures of the float shape in SI units."""
+        return {
+            "sigma": self.sigma,
+            "payload_mass_kg": self.payload_mass,
+            "areal_density_kg_m2": self.areal_density,
+            "specific_buoyancy_N_m3": self.specific_buoyancy,
+            "float_altitude_m": self.float_altitude,
+            "gas": self.gas,
+            "lambda_m": self.length_scale,
+            "volume_m3": self.volume,
+            "surface_area_m2": self.area,
+            "meridian_length_m": self.meridian_length,
+            "height_m": self.height,
+            "diameter_m": self.diameter,
+            "theta0_deg": math.degrees(self.design.theta0),
+            "film_mass_kg": self.film_mass,
+            "gross_lift_N": self.gross_lift,
+            "gas_mass_kg": self.gas_mass,
+        }
+
+
+def size_balloon(
+    payload_mass: float,
+    areal_density: float,
+    *,
+    float_altitude: float | None = None,
+    gas: str = "helium",
+    superheat: float = 0.0,
+    specific_buoyancy: float | None = None,
+) -> SizedBalloon:
+    """Size the natural-shape balloon for a payload, a film and a float condition.
+
+    Parameters
+    ----------
+    payload_mass : float
+        Everything hung from the base fitting, kg, > 0.
+    areal_density : float
+        Averaged envelope areal density, kg/m^2, > 0.
+    float_altitude : float, optional
+        Geometric float altitude, m, in (0, 86000]; gives b_d from the U.S.
+        Standard Atmosphere 1976 and the gas.
+    gas : str
+        ``"helium"`` or ``"hydrogen"``.
+    superheat : float
+        Gas temperature above ambient at float, K.
+    specific_buoyancy : float, optional
+        b_d at float, N/m^3; overrides the atmosphere value.
+
+    Raises
+    ------
+    InputError
+        A value out of range, neither altitude nor b_d given, or a Sigma beyond
+        the solver's range (a film too heavy for the payload).
+    """
+    m = check_real("payload mass", payload_mass, 0.0, math.inf, low_open=True, unit="kg")
+    rho_a = check_real("areal density", areal_density, 0.0, math.inf, low_open=True,
+                       unit="kg/m^2")
+    if float_altitude is not None:
+        float_altitude = check_real("float altitude", float_altitude, 0.0,
+                                    atmosphere.ALTITUDE_MAX, low_open=True, unit="m")
+    if specific_buoyancy is not None:
+        b = check_real("specific buoyancy", specific_buoyancy, 0.0, math.inf, low_open=True,
+                       unit="N/m^3")
+    elif float_altitude is not None:
+        b = float(atmosphere.specific_buoyancy(float_altitude, gas, superheat))
+    else:
+        raise InputError("size_balloon needs a float altitude or a specific buoyancy")
+    sigma = shape_factor(m, rho_a, b)
+    if sigma > SIGMA_MAX:
+        raise InputError(
+            f"Sigma = {sigma:.4g} (from payload {m:g} kg, areal density {rho_a:g} kg/m^2, "
+            f"b_d = {b:.4g} N/m^3) is out of range; allowed [0, {SIGMA_MAX:g}]: the film is "
+            "too heavy for this payload")
+    atmosphere.molar_mass(gas)  # validates the name even when b_d is given
+    return SizedBalloon(m, rho_a, b, float_altitude, gas, float(superheat), solve_design(sigma))
+
+
+@dataclass(frozen=True)
+class AscentState:
+    """The balloon at one altitude of the ascent, in SI units.
+
+    Attributes
+    ----------
+    altitude : float
+        Geometric altitude, m.
+    shape : Shape
+        The nondimensional shape (the design shape at and above float).
+    balloon : SizedBalloon
+    """
+
+    altitude: float
+    shape: Shape = field(repr=False)
+    balloon: SizedBalloon = field(repr=False)
+
+    @property
+    def tau(self) -> float:
+        return self.shape.tau
+
+    @property
+    def zero_pressure_level(self) -> float:
+        """Height of the zero-pressure level above the base, m (``-a*lambda``)."""
+        return -self.shape.a * self.balloon.length_scale
+
+    @property
+    def height(self) -> float:
+        """Base to apex, m."""
+        return self.shape.height * self.balloon.length_scale
+
+    @property
+    def diameter(self) -> float:
+        """Largest diameter, m."""
+        return 2.0 * self.shape.r_max * self.balloon.length_scale
+
+    @property
+    def cross_section(self) -> float:
+        """Largest cross-section pi*r_max^2, m^2 (ascent drag)."""
+        return self.shape.cross_section * self.balloon.length_scale**2
+
+    @property
+    def volume(self) -> float:
+        """Gas volume, m^3 (V_design / tau)."""
+        return self.shape.volume * self.balloon.length_scale**3
+
+    @property
+    def apex_pressure(self) -> float:
+        """Differential pressure at the apex, Pa: ``tau*b_d*lambda*(z_apex + a)``."""
+        b = self.balloon
+        return self.shape.tau * b.specific_buoyancy * b.length_scale * (self.shape.height
+                                                                          + self.shape.a)
+
+    def summary(self) -> dict[str, float]:
+        return {
+            "altitude_m": self.altitude,
+            "tau": self.tau,
+            "theta0_deg": math.degrees(self.shape.theta0),
+            "zero_pressure_level_m": self.zero_pressure_level,
+            "height_m": self.height,
+            "diameter_m": self.diameter,
+            "cross_section_m2": self.cross_section,
+            "volume_m3": self.volume,
+            "apex_pressure_Pa": self.apex_pressure,
+        }
+
+
+def ascent_states(
+    balloon: SizedBalloon,
+    altitudes: Sequence[float],
+    progress: Callable[[int], None] | None = None,
+) -> tuple[AscentState, ...]:
+    """The balloon at each altitude of the ascent, solved as one warm-started sweep.
+
+    ``tau(h) = rho_air(h) / rho_air(h_float)`` below float (fixed gas mass at
+    ambient temperature), 1 at and above it.
+
+    Parameters
+    ----------
+    balloon : SizedBalloon
+        Must have a float altitude.
+    altitudes : sequence of float, shape (n,)
+        Geometric altitudes, m, in [0, 86000].
+    progress : callable, optional
+        Called with the number of shapes solved so far.
+    """
+    if balloon.float_altitude is None:
+        raise InputError("ascent states need the float altitude of the balloon")
+    hs = [check_real("ascent altitude", h, 0.0, atmosphere.ALTITUDE_MAX, unit="m")
+          for h in altitudes]
+    taus = np.atleast_1d(atmosphere.volume_ratio(np.asarray(hs), balloon.float_altitude))
+    shapes: list[Shape] = list(solve_ascent_series(balloon.design, taus.tolist(), progress))
+    shapes = [balloon.design if t == 1.0 else s for s, t in zip(shapes, taus, strict=True)]
+    return tuple(AscentState(h, s, balloon) for h, s in zip(hs, shapes, strict=True))
+
+
+__all__ = ["AscentShape", "AscentState", "SizedBalloon", "ascent_states", "shape_factor",
+           "size_balloon"]
