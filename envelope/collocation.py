@@ -93,6 +93,13 @@ class CollocationMesh:
         b[1::2] = mid
         return CollocationMesh(b, self.degree)
 
+    def graded_stations(self, n: int) -> np.ndarray:
+        """``n`` stations in [0, 1] graded like the mesh (dense where the intervals are short)."""
+        u = np.linspace(0.0, self.intervals, n)
+        t = np.interp(u, np.arange(self.intervals + 1), self.breaks)
+        t[0], t[-1] = 0.0, 1.0
+        return t
+
     @property
     def intervals(self) -> int:
         return int(self.breaks.size - 1)

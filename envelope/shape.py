@@ -250,7 +250,7 @@ class Shape:
         return ShapeSample(t * self.length, v[0], v[1], v[2], v[3], v[4])
 
     def meridian(self, length_scale: float, weight: float, specific_buoyancy: float,
-                 stations: int = 401) -> Meridian:
+                 stations: int | np.ndarray = 401) -> Meridian:
         """The shape in SI units, for gores and export.
 
         Parameters
@@ -261,10 +261,14 @@ class Shape:
             Payload weight ``L``, N.
         specific_buoyancy : float
             ``b_d`` at float, N/m^3 (pressure is ``tau*b_d*lambda*(z + a)``).
-        stations : int
-            Number of stations, base to apex.
+        stations : int or ndarray, shape (n,)
+            Number of evenly spaced stations, base to apex, or the stations as
+            normalised arc lengths ``s/l`` rising from 0 to 1.
         """
-        p = self.sample(stations)
+        if isinstance(stations, (int, np.integer)):
+            p = self.sample(stations)
+        else:
+            p = self.sample(np.asarray(stations, dtype=float) * self.length)
         pressure = self.tau * specific_buoyancy * length_scale * (p.z + self.a)
         return Meridian(s=p.s * length_scale, r=p.r * length_scale, z=p.z * length_scale,
                         theta=p.theta, tension=p.Q * weight, pressure=pressure)

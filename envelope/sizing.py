@@ -130,8 +130,9 @@ class SizedBalloon:
         rho = atmosphere.gas_density(self.float_altitude, self.gas, self.superheat)
         return float(rho) * self.volume
 
-    def meridian(self, shape: Shape | None = None, stations: int = 401) -> Meridian:
-        """The design shape (or an ascent shape of it) in SI units."""
+    def meridian(self, shape: Shape | None = None,
+                 stations: int | np.ndarray = 401) -> Meridian:
+        """The design shape (or an ascent shape of it) in SI units (see :meth:`Shape.meridian`)."""
         return (shape or self.design).meridian(self.length_scale, self.weight,
                                                self.specific_buoyancy, stations)
 

@@ -29,6 +29,7 @@ revolution of the sampled (polyline) meridian.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import manifold3d
 import numpy as np
@@ -276,6 +277,21 @@ def segments_for_volume_tolerance(rel_tol: float, *, multiple_of: int = 1) -> in
     if m > MAX_SEGMENTS:
         raise InputError(f"rel_tol = {tol!r} needs more than {MAX_SEGMENTS} segments")
     return m
+
+
+def display_meridian(meridian: Meridian, min_radius: float) -> Meridian:
+    """The meridian with every interior radius raised to at least ``min_radius`` (m).
+
+    Well below float the lower film hangs collapsed on the axis (r of order
+    1e-20 m in the model): revolved as it is, its triangles are degenerate and
+    their normals undefined. For display (the ascent frames of the USD scene)
+    the collapsed film is drawn as a thin tube of radius ``min_radius``; the
+    poles stay on the axis. Loads and tables never use this.
+    """
+    floor = check_real("min_radius", min_radius, 0.0, unit="m")
+    r = meridian.r.copy()
+    r[1:-1] = np.maximum(r[1:-1], floor)
+    return replace(meridian, r=r)
 
 
 def check_mesh(mesh: trimesh.Trimesh, *, topology: bool = True) -> None:

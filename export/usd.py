@@ -42,7 +42,8 @@ from envelope.validate import check_int, check_real
 from .atomic import write_text
 from .mesh import MAX_SEGMENTS, check_mesh, gore_face_index, mesh_vertices, revolve
 
-__all__ = ["UsdError", "build_stage", "default_segments", "validate_stage", "write_usd"]
+__all__ = ["UsdError", "build_stage", "default_segments", "usda_text", "validate_stage",
+           "write_usd"]
 
 ROOT = "/Balloon"
 ENVELOPE = ROOT + "/Envelope"
@@ -279,6 +280,26 @@ def validate_stage(stage: Usd.Stage, *, include_warnings: bool = False) -> list[
         elif include_warnings and kind != UsdValidation.ValidationErrorType.None_:
             out.append(f"{kind.displayName}: {err.GetErrorAsString()}")
     return out
+
+
+def usda_text(
+    design: Meridian,
+    n_gores: int,
+    frames: Sequence[tuple[float, Meridian]] = (),
+    **options: float | int | None,
+) -> str:
+    """Build and validate the stage and return it as USDA text (parameters of :func:`build_stage`).
+
+    Raises
+    ------
+    UsdError
+        The validators report errors.
+    """
+    stage = build_stage(design, n_gores, frames, **options)
+    errors = validate_stage(stage)
+    if errors:
+        raise UsdError("USD validation failed: " + "; ".join(errors))
+    return stage.GetRootLayer().ExportToString()
 
 
 def write_usd(

@@ -1,0 +1,160 @@
+"""The ``balloon`` console command.
+
+``balloon shape --sigma S [--tau T ...] [--json] [--plot FILE.png]``
+    the nondimensional design or ascent shape (SPEC section 7);
+``balloon design [MISSION.toml] --out DIR``
+    the whole job on a mission file, or on the built-in example mission.
+
+Exit status: 0 done; 2 bad input (one line on stderr naming the value and its
+allowed range, no traceback, no files written); 3 a solver did not converge
+(its diagnostics on stderr).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from envelope.errors import BalloonError, ConvergenceError, InputError
+from envelope.validate import check_real
+
+EXIT_INPUT = 2
+EXIT_CONVERGENCE = 3
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="balloon", description=(
+        "Structural design of zero-pressure natural-shape scientific balloons."))
+    sub = p.add_subparsers(dest="command", required=True)
+
+    sh = sub.add_parser("shape", help="solve a design or ascent shape (nondimensional)")
+    sh.add_argument("--sigma", required=True, metavar="S",
+                    help="shape factor Sigma, in [0, 4]")
+    sh.add_argument("--tau", nargs="+", metavar="T",
+                    help="volume ratio(s) V_design/V, in [1, 10000]; several are solved "
+                         "as one warm-started sweep")
+    sh.add_argument("--json", action="store_true", help="print JSON instead of a summary")
+    sh.add_argument("--plot", metavar="FILE.png", help="also draw the profile(s) to a PNG")
+
+    de = sub.add_parser("design", help="run the whole job on a mission file")
+    de.add_argument("mission", nargs="?", help="mission TOML file (default: built-in example)")
+    de.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    de.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    return p
+
+
+def _number(name: str, text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise InputError(f"{name} = {text!r} is not a number") from None
+    return value
+
+
+def _shape(args: argparse.Namespace) -> int:
+    from envelope.ascent import TAU_MAX, solve_ascent_series
+    from envelope.design import SIGMA_MAX, solve_design
+
+    sigma = check_real("--sigma", _number("--sigma", args.sigma), 0.0, SIGMA_MAX)
+    taus = [check_real("--tau", _number("--tau", t), 1.0, TAU_MAX) for t in args.tau or []]
+    design = solve_design(sigma)
+    shapes = list(solve_ascent_series(design, taus)) if taus else [design]
+    if args.plot:
+        from .plots import write_shape_plot
+
+        write_shape_plot(design, shapes, args.plot)
+    objs = [s.summary() for s in shapes]
+    if args.json:
+        print(json.dumps(objs[0] if len(objs) == 1 and len(taus) <= 1 else objs, indent=2))
+        return 0
+    for s, o in zip(shapes, objs, strict=True):
+        print(f"Sigma = {o['sigma']:g}, tau = {o['tau']:g}")
+        print(f"  theta0 = {o['theta0_deg']:.6f} deg   length l = {o['length']:.6f}"
+              f"   a = {o['a']:.6f}")
+        print(f"  r_max = {o['r_max']:.6f} at z = {o['z_at_r_max']:.6f}"
+              f"   height = {o['height']:.6f}")
+        print(f"  volume = {o['volume']:.6f}   area = {o['area']:.6f}"
+              f"   Q base/apex = {o['tension_base']:.6f} / {o['tension_apex']:.6f}")
+        print(f"  force balance error = {o['force_balance_error']:.2e}"
+              f"   ({s.diagnostics.iterations} Newton iterations,"
+              f" {s.diagnostics.seconds * 1e3:.1f} ms)")
+    return 0
+
+
+def _design(args: argparse.Namespace) -> int:
+    from .job import run_job
+    from .mission import example_mission, load_mission
+
+    mission = load_mission(args.mission) if args.mission else example_mission()
+    bar = None
+    progress = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        # disable=None: no bar when stderr is not a terminal (logs, CI).
+        bar = tqdm(total=mission.ascent.steps, desc="ascent shapes", unit="shape",
+                   file=sys.stderr, leave=False, disable=None)
+
+        def progress(done: int) -> None:
+            bar.n = done
+            bar.refresh()
+    try:
+        result = run_job(mission, args.out, progress=progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    if not args.quiet:
+        print(summary_text(result))
+    return 0
+
+
+def summary_text(result) -> str:
+    """The short summary printed at the end of ``balloon design``."""
+    s = result.summary
+    lines = [
+        f"{s['mission']}: Sigma = {s['sigma']:.4f}, lambda = {s['lambda_m']:.3f} m",
+        f"  volume {s['volume_m3']:,.0f} m^3, diameter {s['diameter_m']:.2f} m, "
+        f"height {s['height_m']:.2f} m",
+        f"  {s['n_gores']} gores, {s['gore_length_m']:.3f} m long, "
+        f"{s['gore_max_width_m']:.4f} m wide (cut {s['gore_cut_width_m']:.4f} m)",
+        f"  film mass {s['film_mass_kg']:,.1f} kg, gross lift {s['gross_lift_N']:,.0f} N",
+        f"  apex tension {s['apex_tension_N']:,.1f} N total, apex pressure "
+        f"{s['apex_pressure_Pa']:.2f} Pa",
+    ]
+    if "max_tendon_load_N" in s:
+        lines.append(f"  largest tendon load {s['max_tendon_load_N']:,.1f} N "
+                     f"at s = {s['max_tendon_load_s_m']:.2f} m")
+    lines.append(f"  {len(result.files)} files in {result.files[0].parent} "
+                 f"({result.seconds:.1f} s)")
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``balloon`` command; returns the exit status."""
+    args = _parser().parse_args(argv)
+    try:
+        return _shape(args) if args.command == "shape" else _design(args)
+    except InputError as exc:
+        print(f"balloon: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    except ConvergenceError as exc:
+        diag = ", ".join(f"{k} = {v:.3g}" if isinstance(v, float) else f"{k} = {v}"
+                         for k, v in exc.diagnostics.items())
+        print(f"balloon: solver did not converge: {exc}" + (f" ({diag})" if diag else ""),
+              file=sys.stderr)
+        return EXIT_CONVERGENCE
+    except BalloonError as exc:
+        print(f"balloon: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:
+        # The reader of our output went away (e.g. `| head`): not an error of ours.
+        sys.stderr.close()
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,191 @@
+"""The main job: a mission file in, every design product out (``balloon design``).
+
+All products are computed and serialised in memory first; only then are the
+files written, each atomically (temporary file, then rename). A bad input or
+a failed solve therefore writes nothing, and a write that fails half-way
+leaves the files already in the folder as they were.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from envelope.errors import InputError
+from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
+from gores import GorePattern, cut_gores
+
+from .atomic import write_bytes
+from .cutting_table import cutting_table_text
+from .dxf import dxf_text
+from .mesh import display_meridian, revolve
+from .meshfiles import glb_bytes, stl_bytes
+from .mission import Mission
+from .svg import svg_text
+from .usd import usda_text
+
+#: Stations of the dense design meridian the gores are cut from.
+GORE_STATIONS = 2001
+#: Stations of the meridians revolved into meshes and USD frames.
+MESH_STATIONS = 81
+#: Azimuthal segments of the smooth STL/GLB mesh (volume within 4e-4).
+MESH_SEGMENTS = 128
+
+
+@dataclass(frozen=True)
+class JobResult:
+    """What :func:`run_job` computed and wrote.
+
+    Attributes
+    ----------
+    mission : Mission
+    balloon : SizedBalloon
+    states : tuple of AscentState
+        The ascent from launch to float.
+    gores : GorePattern
+    summary : dict
+        The content of ``summary.json``.
+    files : tuple of Path
+        Every file written, in writing order.
+    seconds : float
+        Wall time of the whole job.
+    """
+
+    mission: Mission
+    balloon: SizedBalloon = field(repr=False)
+    states: tuple[AscentState, ...] = field(repr=False)
+    gores: GorePattern = field(repr=False)
+    summary: dict = field(repr=False)
+    files: tuple[Path, ...]
+    seconds: float
+
+
+def prepare_output(out_dir: str | os.PathLike[str]) -> Path:
+    """Create ``out_dir`` if needed and check it is a writable folder."""
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"output folder {str(out)!r} cannot be created: {exc.strerror}") from exc
+    if not out.is_dir():
+        raise InputError(f"output folder {str(out)!r} is not a folder")
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise InputError(f"output folder {str(out)!r} is not writable")
+    return out
+
+
+def size_mission(mission: Mission) -> SizedBalloon:
+    """The sized design shape of a mission."""
+    fl = mission.float
+    return size_balloon(mission.payload.mass, mission.envelope.areal_density,
+                        float_altitude=fl.altitude, gas=fl.gas, superheat=fl.superheat,
+                        specific_buoyancy=fl.specific_buoyancy)
+
+
+def cut_mission_gores(mission: Mission, balloon: SizedBalloon) -> GorePattern:
+    """The gore pattern of a mission's design shape."""
+    g = mission.gores
+    return cut_gores(balloon.meridian(stations=GORE_STATIONS), count=g.count,
+                     film_width=g.film_width, seam_allowance=g.seam_allowance,
+                     base_fitting_radius=g.base_fitting_radius,
+                     apex_fitting_radius=g.apex_fitting_radius, width=g.width,
+                     station_spacing=g.station_spacing,
+                     areal_density=mission.envelope.areal_density)
+
+
+def run_job(
+    mission: Mission,
+    out_dir: str | os.PathLike[str],
+    *,
+    progress: Callable[[int], None] | None = None,
+) -> JobResult:
+    """Size, solve, cut, mesh and write every product of a mission into ``out_dir``.
+
+    Parameters
+    ----------
+    mission : Mission
+    out_dir : path
+        Output folder (created if missing).
+    progress : callable, optional
+        Called with the number of ascent shapes solved so far.
+    """
+    start = time.perf_counter()
+    out = prepare_output(out_dir)
+    balloon = size_mission(mission)
+    states = ascent_states(balloon, mission.ascent_altitudes(), progress)
+    gores = cut_mission_gores(mission, balloon)
+    n = gores.count
+
+    # Stations graded like the collocation mesh: dense at the apex, where the
+    # gas bubble sits at low altitude, and at the base.
+    stations = balloon.design.mesh.graded_stations(MESH_STATIONS)
+    design_m = balloon.meridian(stations=stations)
+    mesh = revolve(design_m, MESH_SEGMENTS)
+    floor = 1e-3 * balloon.diameter / 2.0
+    frames = [(s.altitude, display_meridian(balloon.meridian(s.shape, stations), floor))
+              for s in states]
+    products: dict[str, bytes] = {
+        "gore.dxf": dxf_text(gores).encode("utf-8"),
+        "gore.svg": svg_text(gores).encode("utf-8"),
+        "gore_cutting_table.csv": cutting_table_text(gores).encode("utf-8"),
+        "balloon.stl": stl_bytes(mesh),
+        "balloon.glb": glb_bytes(mesh),
+        "balloon.usda": usda_text(design_m, n, frames, segments=n).encode("utf-8"),
+    }
+    summary = job_summary(mission, balloon, states, gores)
+    summary["n_files"] = len(products) + 1
+    summary["job_seconds"] = round(time.perf_counter() - start, 3)
+    products["summary.json"] = (json.dumps(summary, indent=2) + "\n").encode("utf-8")
+    files = tuple(write_bytes(out / name, data) for name, data in products.items())
+    return JobResult(mission, balloon, states, gores, summary, files,
+                     time.perf_counter() - start)
+
+
+def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentState, ...],
+                gores: GorePattern) -> dict:
+    """The ``summary.json`` object (SPEC section 7 keys first, SI units)."""
+    d = balloon.design
+    n = gores.count
+    float_state = states[-1]
+    apex_total = 2.0 * math.pi * d.tension_apex * balloon.weight
+    out = {
+        "mission": mission.name,
+        "sigma": d.sigma,
+        "lambda_m": balloon.length_scale,
+        "volume_m3": balloon.volume,
+        "surface_area_m2": balloon.area,
+        "gore_length_m": gores.length,
+        "diameter_m": balloon.diameter,
+        "height_m": balloon.height,
+        "apex_tension_N": apex_total,
+        "apex_pressure_Pa": float_state.apex_pressure,
+        "n_gores": n,
+        "film_mass_kg": balloon.film_mass,
+    }
+    out.update({
+        "payload_mass_kg": balloon.payload_mass,
+        "areal_density_kg_m2": balloon.areal_density,
+        "float_altitude_m": balloon.float_altitude,
+        "gas": balloon.gas,
+        "specific_buoyancy_N_m3": balloon.specific_buoyancy,
+        "meridian_length_m": balloon.meridian_length,
+        "theta0_deg": math.degrees(d.theta0),
+        "gross_lift_N": balloon.gross_lift,
+        "gas_mass_kg": balloon.gas_mass,
+        "gore_max_width_m": gores.max_finished_width,
+        "gore_cut_width_m": gores.cut_width,
+        "gore_film_area_m2": gores.total_cut_area,
+        "gore_film_mass_kg": gores.film_mass,
+        "apex_tendon_load_N": apex_total / n,
+        "base_tendon_load_N": 2.0 * math.pi * d.tension_base * balloon.weight / n,
+        "launch_altitude_m": states[0].altitude,
+        "launch_tau": states[0].tau,
+        "launch_volume_m3": states[0].volume,
+        "ascent_steps": len(states),
+    })
+    return out
