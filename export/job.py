@@ -65,18 +65,33 @@ class JobResult:
     seconds: float
 
 
-def prepare_output(out_dir: str | os.PathLike[str]) -> Path:
-    """Create ``out_dir`` if needed and check it is a writable folder."""
+def check_output(out_dir: str | os.PathLike[str]) -> Path:
+    """Check, before any work, that ``out_dir`` is (or can be made) a writable folder.
+
+    Nothing is created here: the folder is made only when the products are
+    written, so a bad input leaves no trace.
+    """
     out = Path(out_dir)
+    if out.exists():
+        if not out.is_dir():
+            raise InputError(f"output folder {str(out)!r} exists and is not a folder")
+        if not os.access(out, os.W_OK | os.X_OK):
+            raise InputError(f"output folder {str(out)!r} is not writable")
+        return out
+    parent = out.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"output folder {str(out)!r} cannot be created: "
+                         f"{str(parent)!r} is not a writable folder")
+    return out
+
+
+def _make_folder(out: Path) -> None:
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise InputError(f"output folder {str(out)!r} cannot be created: {exc.strerror}") from exc
-    if not out.is_dir():
-        raise InputError(f"output folder {str(out)!r} is not a folder")
-    if not os.access(out, os.W_OK | os.X_OK):
-        raise InputError(f"output folder {str(out)!r} is not writable")
-    return out
 
 
 def size_mission(mission: Mission) -> SizedBalloon:
@@ -115,7 +130,7 @@ def run_job(
         Called with the number of ascent shapes solved so far.
     """
     start = time.perf_counter()
-    out = prepare_output(out_dir)
+    out = check_output(out_dir)
     balloon = size_mission(mission)
     states = ascent_states(balloon, mission.ascent_altitudes(), progress)
     gores = cut_mission_gores(mission, balloon)
@@ -141,6 +156,7 @@ def run_job(
     summary["n_files"] = len(products) + 1
     summary["job_seconds"] = round(time.perf_counter() - start, 3)
     products["summary.json"] = (json.dumps(summary, indent=2) + "\n").encode("utf-8")
+    _make_folder(out)
     files = tuple(write_bytes(out / name, data) for name, data in products.items())
     return JobResult(mission, balloon, states, gores, summary, files,
                      time.perf_counter() - start)

@@ -1,0 +1,116 @@
+"""Figures (matplotlib, headless): profiles, tendon loads, the gore outline.
+
+Every function draws into a new figure and returns PNG bytes (written by the
+caller atomically), so nothing here touches pyplot's global state or a display.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import numpy as np  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from envelope.shape import Shape  # noqa: E402
+from gores import GorePattern  # noqa: E402
+
+from .atomic import write_bytes  # noqa: E402
+
+_DPI = 110
+
+
+def _png(fig: Figure) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=_DPI, metadata={"Software": None})
+    return buf.getvalue()
+
+
+def profiles_png(shapes: Sequence[Shape], labels: Sequence[str] | None = None,
+                 title: str = "") -> bytes:
+    """Meridian profiles, nondimensional (units of lambda), base at the origin.
+
+    Each shape is drawn on both sides of the axis, as in the published
+    figures of the ascent family (Smalley 1963; Baginski et al. 1998).
+
+    Parameters
+    ----------
+    shapes : sequence of Shape
+        Design and/or ascent shapes; drawn in order, the first boldest.
+    labels : sequence of str, optional
+        Legend entry per shape (default: tau).
+    """
+    fig = Figure(figsize=(6.4, 7.2))
+    ax = fig.add_subplot()
+    cmap = matplotlib.colormaps["viridis"]
+    n = len(shapes)
+    for i, shape in enumerate(shapes):
+        p = shape.sample(401)
+        colour = cmap(0.9 * i / max(n - 1, 1))
+        label = labels[i] if labels else f"tau = {shape.tau:.3g}"
+        lw = 2.2 if shape.is_design else 1.2
+        ax.plot(p.r, p.z, color=colour, lw=lw, label=label)
+        ax.plot(-p.r, p.z, color=colour, lw=lw)
+    ax.axvline(0.0, color="0.6", lw=0.6, ls=":")
+    ax.set_aspect("equal")
+    ax.set_xlabel("r / lambda")
+    ax.set_ylabel("z / lambda (above the base)")
+    ax.set_title(title or f"Natural-shape profiles, Sigma = {shapes[0].sigma:.4g}")
+    ax.grid(True, lw=0.3)
+    if n <= 14:
+        ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    return _png(fig)
+
+
+def tendon_load_png(shapes: Sequence[Shape], weight: float, length_scale: float,
+                    n_tendons: int, labels: Sequence[str] | None = None) -> bytes:
+    """Load on each tendon, ``2*pi*Q*L/N`` (N), along the meridian (m from the base)."""
+    fig = Figure(figsize=(7.2, 4.4))
+    ax = fig.add_subplot()
+    cmap = matplotlib.colormaps["viridis"]
+    n = len(shapes)
+    for i, shape in enumerate(shapes):
+        p = shape.sample(401)
+        load = 2.0 * np.pi * p.Q * weight / n_tendons
+        label = labels[i] if labels else f"tau = {shape.tau:.3g}"
+        ax.plot(p.s * length_scale, load, color=cmap(0.9 * i / max(n - 1, 1)),
+                lw=2.2 if shape.is_design else 1.2, label=label)
+    ax.set_xlabel("arc length from the base fitting, s (m)")
+    ax.set_ylabel(f"load per tendon (N), {n_tendons} tendons")
+    ax.set_title("Meridional tendon load")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return _png(fig)
+
+
+def gore_png(pattern: GorePattern) -> bytes:
+    """The gore outline: finished (seal) line and cut line, width exaggerated."""
+    fig = Figure(figsize=(9.0, 3.2))
+    ax = fig.add_subplot()
+    x, h = pattern.outline_x, pattern.outline_half_width
+    ax.plot(x, h, color="#0033cc", lw=1.0, label="seal line (finished)")
+    ax.plot(x, -h, color="#0033cc", lw=1.0)
+    cut = np.vstack((pattern.cut_outline, pattern.cut_outline[:1]))
+    ax.plot(cut[:, 0], cut[:, 1], color="#d00000", lw=0.8, label="cut line")
+    for sx, sh in zip(pattern.station_x, pattern.station_cut_half_width, strict=True):
+        ax.plot([sx, sx], [-sh, sh], color="#008800", lw=0.3)
+    ax.set_xlabel("along the gore from the base trim (m)")
+    ax.set_ylabel("across (m), exaggerated")
+    ax.set_title(f"Gore pattern: {pattern.count} gores, {pattern.length:.2f} m x "
+                 f"{pattern.max_finished_width:.3f} m (cut {pattern.cut_width:.3f} m)")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    return _png(fig)
+
+
+def write_shape_plot(design: Shape, shapes: Sequence[Shape], path: str) -> None:
+    """``balloon shape --plot``: the design and any ascent shapes, one PNG."""
+    family = [design] + [s for s in shapes if not s.is_design]
+    labels = ["design (tau = 1)"] + [f"tau = {s.tau:.4g}" for s in family[1:]]
+    write_bytes(path, profiles_png(family, labels))

@@ -1,0 +1,107 @@
+"""The ``balloon`` command: JSON contract, exit codes, no traceback, no files on bad input."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from export.cli import EXIT_CONVERGENCE, EXIT_INPUT, main
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+SHAPE_KEYS = {"sigma", "tau", "theta0_deg", "length", "a", "r_max", "height", "volume", "area",
+              "tension_base", "tension_apex"}
+
+
+def _reference_rows(name: str) -> list[dict[str, float]]:
+    with open(DATA / name, newline="") as fh:
+        rows = [line for line in fh if not line.startswith("#")]
+    return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(rows)]
+
+
+def test_shape_json_design(capsys):
+    assert main(["shape", "--sigma", "0.4", "--json"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert SHAPE_KEYS <= obj.keys()
+    ref = next(r for r in _reference_rows("design_sigma_0_1.csv") if r["sigma"] == 0.4)
+    # Smalley's table, printed to 3 decimals (tolerance stated in the file).
+    assert abs(obj["theta0_deg"] - ref["theta0_deg"]) <= 1.5e-3
+    assert abs(obj["length"] - ref["length"]) <= 1.5e-3
+    assert obj["tau"] == 1.0 and obj["a"] == 0.0
+    assert all(isinstance(obj[k], float) and math.isfinite(obj[k]) for k in SHAPE_KEYS)
+
+
+def test_shape_json_one_tau_is_object_several_a_list(capsys):
+    assert main(["shape", "--sigma", "0.4", "--tau", "1.2", "--json"]) == 0
+    one = json.loads(capsys.readouterr().out)
+    assert isinstance(one, dict) and one["tau"] == 1.2
+    assert main(["shape", "--sigma", "0.4", "--tau", "1.1", "1.2", "--json"]) == 0
+    many = json.loads(capsys.readouterr().out)
+    assert [o["tau"] for o in many] == [1.1, 1.2]
+    # Baginski et al. (1998) via Zhou et al. (2021), Table 3: theta0 40.600 deg, a -0.650.
+    assert abs(many[1]["theta0_deg"] - 40.600) <= 0.03
+    assert abs(many[1]["a"] - (-0.650)) <= 2e-3
+    # A sweep and a single call walk the branch differently but land on one solution.
+    for key in SHAPE_KEYS:
+        assert many[1][key] == pytest.approx(one[key], rel=1e-9, abs=1e-12), key
+
+
+def test_shape_summary_text(capsys):
+    assert main(["shape", "--sigma", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "theta0 = 84.27" in out and "force balance error" in out
+
+
+def test_shape_plot_writes_png(tmp_path, capsys):
+    png = tmp_path / "p.png"
+    assert main(["shape", "--sigma", "0.4", "--tau", "1.5", "10", "--plot", str(png)]) == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["shape", "--sigma", "-0.1"], "--sigma = -0.1 is out of range; allowed range [0, 4]"),
+    (["shape", "--sigma", "nan"], "--sigma = nan is not finite"),
+    (["shape", "--sigma", "inf"], "--sigma = inf is not finite"),
+    (["shape", "--sigma", "abc"], "--sigma = 'abc' is not a number"),
+    (["shape", "--sigma", "9"], "allowed range [0, 4]"),
+    (["shape", "--sigma", "0.4", "--tau", "0.9"], "--tau = 0.9 is out of range; allowed range"),
+    (["shape", "--sigma", "0.4", "--tau", "nan"], "--tau = nan is not finite"),
+    (["shape", "--sigma", "0.4", "--tau", "1e9"], "allowed range [1, 10000]"),
+])
+def test_bad_values_exit_2_with_one_line(argv, words, capsys):
+    assert main(argv) == EXIT_INPUT
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0], captured.err
+    assert "Traceback" not in captured.err and captured.out == ""
+
+
+def test_convergence_failure_exit_3(monkeypatch, capsys):
+    import envelope.design as design
+
+    monkeypatch.setattr(design, "_solve_from", lambda *a: (None, False, 40, 1.0))
+    monkeypatch.setattr(design, "_continue_in_sigma", lambda *a: (None, False, 40, 1.0, 3))
+    assert main(["shape", "--sigma", "0.5"]) == EXIT_CONVERGENCE
+    err = capsys.readouterr().err
+    assert "did not converge" in err and "iterations = 40" in err
+    assert "Traceback" not in err
+
+
+def test_console_script_runs_without_traceback(tmp_path):
+    """The installed entry point, in a fresh process, on a bad value."""
+    proc = subprocess.run([sys.executable, "-m", "export.cli", "shape", "--sigma", "-1"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == EXIT_INPUT
+    assert "Traceback" not in proc.stderr and "--sigma = -1.0" in proc.stderr
+
+
+def test_argparse_errors_exit_2(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["shape"])
+    assert exc.value.code == 2
+    assert "--sigma" in capsys.readouterr().err

@@ -1,0 +1,109 @@
+"""The main job end to end: every product written, reread by an independent reader."""
+
+from __future__ import annotations
+
+import json
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import ezdxf
+import numpy as np
+import pytest
+import trimesh
+from pxr import Usd, UsdGeom
+
+from export.cli import EXIT_INPUT, main
+from export.job import run_job
+from export.mission import example_mission, load_mission
+from export.usd import validate_stage
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+SPEC_KEYS = {"sigma", "lambda_m", "volume_m3", "surface_area_m2", "gore_length_m", "diameter_m",
+             "height_m", "apex_tension_N", "apex_pressure_Pa", "n_gores", "film_mass_kg"}
+
+
+@pytest.fixture(scope="module")
+def job(tmp_path_factory):
+    out = tmp_path_factory.mktemp("job")
+    return run_job(example_mission(), out)
+
+
+def test_summary_has_the_spec_keys(job):
+    summary = json.loads((job.files[0].parent / "summary.json").read_text())
+    assert SPEC_KEYS <= summary.keys()
+    assert summary == json.loads(json.dumps(job.summary))
+    assert summary["n_gores"] == job.gores.count >= 3
+    # Film mass is areal density times the envelope area (SPEC section 3).
+    m = job.mission
+    assert summary["film_mass_kg"] == pytest.approx(
+        m.envelope.areal_density * summary["surface_area_m2"], rel=1e-12)
+    # Gross lift balances payload plus film at float.
+    assert summary["gross_lift_N"] == pytest.approx(
+        9.80665 * (m.payload.mass + summary["film_mass_kg"]), rel=1e-8)
+
+
+def test_every_file_is_written_and_no_temporary_left(job):
+    out = job.files[0].parent
+    names = sorted(p.name for p in out.iterdir())
+    assert names == sorted(p.name for p in job.files)
+    assert not [n for n in names if n.startswith(".")]
+
+
+def test_stl_reloads_watertight_with_the_solver_volume(job):
+    out = job.files[0].parent
+    mesh = trimesh.load(out / "balloon.stl", force="mesh")
+    assert mesh.is_watertight and mesh.is_winding_consistent
+    assert mesh.volume == pytest.approx(job.summary["volume_m3"], rel=5e-3)
+    glb = trimesh.load(out / "balloon.glb", force="mesh")
+    assert glb.volume == pytest.approx(mesh.volume, rel=1e-6)
+
+
+def test_usd_animates_the_ascent_and_validates(job):
+    stage = Usd.Stage.Open(str(job.files[0].parent / "balloon.usda"))
+    assert UsdGeom.GetStageMetersPerUnit(stage) == 1.0
+    assert UsdGeom.GetStageUpAxis(stage) == UsdGeom.Tokens.z
+    assert validate_stage(stage) == []
+    mesh = UsdGeom.Mesh(stage.GetDefaultPrim().GetChild("Envelope"))
+    points = mesh.GetPointsAttr()
+    times = points.GetTimeSamples()
+    assert len(times) == len(job.states) == job.mission.ascent.steps
+    assert times == pytest.approx([s.altitude for s in job.states])
+    at_float = np.array(points.Get(times[-1]))
+    default = np.array(points.Get())
+    assert np.allclose(at_float, default, atol=1e-4)
+
+
+def test_gore_files_read_back(job):
+    out = job.files[0].parent
+    doc = ezdxf.readfile(out / "gore.dxf")
+    auditor = doc.audit()
+    assert not auditor.has_errors
+    assert doc.header["$INSUNITS"] == 4
+    root = ET.parse(out / "gore.svg").getroot()
+    assert root.get("width").endswith("mm")
+    table = np.genfromtxt(out / "gore_cutting_table.csv", delimiter=",", names=True)
+    assert table.size >= 3
+
+
+def test_light_example_runs(tmp_path):
+    result = run_job(load_mission(EXAMPLES / "light.toml"), tmp_path)
+    assert 25_000 < result.summary["float_altitude_m"] <= 30_000
+    assert result.summary["n_gores"] >= 3
+
+
+def test_bad_mission_writes_nothing(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text((EXAMPLES / "light.toml").read_text().replace("[payload]",
+                                                                   "[payload]\nmas = 3"))
+    out = tmp_path / "out"
+    assert main(["design", str(bad), "--out", str(out), "--quiet"]) == EXIT_INPUT
+    err = capsys.readouterr().err
+    assert "payload.mas" in err and "Traceback" not in err
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_design_command_prints_summary(tmp_path, capsys):
+    assert main(["design", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "gores" in out and "apex pressure" in out
+    assert (tmp_path / "summary.json").exists()
