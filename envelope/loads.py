@@ -1,0 +1,353 @@
+"""Load tables (SPEC sections 3 and 6): tendon loads, pressure and gore width by station, in SI.
+
+One :class:`LoadTable` holds one shape (the design shape at float or an ascent
+shape) sampled at evenly spaced stations of arc length from the base (s = 0)
+to the apex (s = l), and its summary figures. With the payload weight ``L``,
+``lambda = (L/b_d)**(1/3)`` and ``N`` tendons (one per gore seam):
+
+- meridional tension per radian of azimuth ``Q*L`` (N/rad);
+- load on each tendon ``2*pi*Q*L/N`` (N), assuming the tendons carry all of
+  the meridional load;
+- differential pressure ``tau*b_d*lambda*(z + a)`` (Pa, z nondimensional):
+  zero at the zero-pressure level, negative below it (the published model);
+- finished gore width ``2*pi*r_d/N`` (m): the arc width of the design gore at
+  that arc length (the same for every shape of one balloon).
+
+By the base boundary condition ``Q*cos(theta0) = 1/(2*pi)`` the vertical
+force of all tendons at the base, ``N * load * cos(theta0)``, is the payload
+weight; the table reports it as a check.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from .atmosphere import ALTITUDE_MAX, G0
+from .errors import InputError
+from .profile import readonly
+from .shape import Shape
+from .sizing import AscentState, SizedBalloon
+from .validate import check_int, check_real
+
+#: Per-station columns of a :class:`LoadTable`, in table order.
+COLUMN_FIELDS = ("s", "r", "z", "theta_deg", "Q", "tendon_load", "pressure", "gore_width")
+
+#: Dense samples of the arc used to locate the largest tendon load before refining.
+_SEARCH_POINTS = 2001
+
+
+@dataclass(frozen=True)
+class LoadTable:
+    """Loads on one shape of a sized balloon, by station and in summary, SI units.
+
+    Attributes
+    ----------
+    altitude : float or None
+        Geometric altitude of the shape, m; None for the design shape given
+        without an altitude.
+    sigma : float
+        Shape factor Sigma of the balloon.
+    tau : float
+        Volume ratio ``V_design / V`` (1 at float).
+    n_tendons : int
+        Number of tendons N (one per gore seam).
+    s, r, z : ndarray, shape (n,)
+        Arc length from the base, radius and height above the base, m.
+    theta_deg : ndarray, shape (n,)
+        Tangent angle from the vertical axis, degrees (-90 at the apex).
+    Q : ndarray, shape (n,)
+        Meridional tension per radian of azimuth, N/rad (``Q * L``).
+    tendon_load : ndarray, shape (n,)
+        Load on each tendon, N (``2*pi*Q*L/N``).
+    pressure : ndarray, shape (n,)
+        Differential pressure (gas minus air), Pa.
+    gore_width : ndarray, shape (n,)
+        Finished gore width ``2*pi*r_d/N``, m (arc width).
+    payload_weight : float
+        L, N.
+    length_scale : float
+        lambda, m.
+    specific_buoyancy : float
+        b_d at float, N/m^3 (the lift gas gives ``tau*b_d`` at this altitude).
+    theta0_deg : float
+        Tangent angle at the base, degrees.
+    a : float
+        Height of the base above the zero-pressure level, nondimensional (<= 0).
+    zero_pressure_level : float
+        Height of the zero-pressure level above the base, m (``-a*lambda``).
+    length : float
+        Meridian length l, m.
+    height, diameter : float
+        Base to apex, and twice the largest radius, m.
+    cross_section : float
+        Largest cross-section ``pi*r_max**2``, m^2.
+    volume : float
+        Gas volume, m^3.
+    area, design_area : float
+        Surface area of this shape and of the design shape, m^2.
+    gross_lift : float
+        ``tau*b_d*V``, N; equals ``payload_weight + film_weight``.
+    film_weight : float
+        Envelope weight ``areal_density*g*design_area``, N.
+    apex_pressure : float
+        Differential pressure at the apex, Pa.
+    tendon_load_base, tendon_load_apex, tendon_load_max : float
+        Load on each tendon at the base, at the apex and the largest along
+        the meridian (found on the solution polynomial, not only at stations), N.
+    s_at_max, z_at_max : float
+        Arc length and height of the largest tendon load, m. When Q is
+        constant (Sigma = 0) the location is not meaningful.
+    base_vertical_force : float
+        ``N * tendon_load_base * cos(theta0)``, N: the payload weight.
+    """
+
+    altitude: float | None
+    sigma: float
+    tau: float
+    n_tendons: int
+    s: np.ndarray
+    r: np.ndarray
+    z: np.ndarray
+    theta_deg: np.ndarray
+    Q: np.ndarray
+    tendon_load: np.ndarray
+    pressure: np.ndarray
+    gore_width: np.ndarray
+    payload_weight: float
+    length_scale: float
+    specific_buoyancy: float
+    theta0_deg: float
+    a: float
+    zero_pressure_level: float
+    length: float
+    height: float
+    diameter: float
+    cross_section: float
+    volume: float
+    area: float
+    design_area: float
+    gross_lift: float
+    film_weight: float
+    apex_pressure: float
+    tendon_load_base: float
+    tendon_load_apex: float
+    tendon_load_max: float
+    s_at_max: float
+    z_at_max: float
+    base_vertical_force: float
+
+    def __post_init__(self) -> None:
+        n = np.shape(self.s)
+        for name in COLUMN_FIELDS:
+            arr = readonly(getattr(self, name))
+            if arr.ndim != 1 or arr.shape != n:
+                raise InputError(f"LoadTable.{name} must be 1-D of shape {n}, got {arr.shape}")
+            object.__setattr__(self, name, arr)
+
+    @property
+    def n_stations(self) -> int:
+        """Number of stations, base to apex."""
+        return int(self.s.shape[0])
+
+    @property
+    def is_design(self) -> bool:
+        """True for the fully inflated shape (tau = 1)."""
+        return self.tau == 1.0 and self.a == 0.0
+
+    @property
+    def apex_tension_total(self) -> float:
+        """Meridional tension at the apex summed over all tendons, ``2*pi*Q_apex*L``, N.
+
+        The load the apex fitting carries from the tendons.
+        """
+        return self.n_tendons * self.tendon_load_apex
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The per-station arrays by field name, in table order."""
+        return {name: getattr(self, name) for name in COLUMN_FIELDS}
+
+    def summary(self) -> dict[str, Any]:
+        """Every scalar, in a fixed order, keys with units (plain Python numbers)."""
+        out: dict[str, Any] = {}
+        for f in fields(self):
+            if f.name in COLUMN_FIELDS:
+                continue
+            v = getattr(self, f.name)
+            plain = v if v is None or isinstance(v, int) else float(v)
+            out[_SUMMARY_KEYS.get(f.name, f.name)] = plain
+        out["apex_tension_total_N"] = float(self.apex_tension_total)
+        out["n_stations"] = self.n_stations
+        return out
+
+
+#: Unit suffix of each summary key ("" for a nondimensional figure or a count).
+_UNITS = {"altitude": "m", "payload_weight": "N", "length_scale": "m",
+          "specific_buoyancy": "N_m3", "zero_pressure_level": "m", "length": "m",
+          "height": "m", "diameter": "m", "cross_section": "m2", "volume": "m3", "area": "m2",
+          "design_area": "m2", "gross_lift": "N", "film_weight": "N", "apex_pressure": "Pa",
+          "tendon_load_base": "N", "tendon_load_apex": "N", "tendon_load_max": "N",
+          "s_at_max": "m", "z_at_max": "m", "base_vertical_force": "N"}
+_SUMMARY_KEYS = {k: f"{k}_{u}" for k, u in _UNITS.items()} | {
+    "s_at_max": "s_at_max_tendon_load_m", "z_at_max": "z_at_max_tendon_load_m"}
+
+
+def _whole(name: str, value: object, low: int) -> int:
+    """``check_int`` that also takes numpy integers."""
+    if isinstance(value, np.integer):
+        value = operator.index(value)
+    return check_int(name, value, low)
+
+
+def _check_shape_of(balloon: SizedBalloon, shape: Shape) -> None:
+    d = balloon.design
+    if not isinstance(shape, Shape):
+        raise InputError(f"shape must be a Shape, got {type(shape).__name__}")
+    if not (math.isclose(shape.sigma, d.sigma, rel_tol=1e-12, abs_tol=1e-15)
+            and math.isclose(shape.length, d.length, rel_tol=1e-12)):
+        raise InputError(
+            f"the shape (Sigma = {shape.sigma:.6g}, l = {shape.length:.6g}) is not a shape of "
+            f"this balloon (Sigma = {d.sigma:.6g}, l = {d.length:.6g})")
+
+
+def _max_on_polynomial(shape: Shape, s_table: np.ndarray, q_table: np.ndarray) -> tuple[
+        float, float]:
+    """Largest Q along the meridian and its arc length (nondimensional).
+
+    Dense samples (plus the table's stations) bracket the maximum; a bounded
+    scalar minimiser refines it on the solution polynomial.
+    """
+    ell = shape.length
+    grid = shape.sample(_SEARCH_POINTS)
+    cand_s = [float(s_table[np.argmax(q_table)])]
+    cand_q = [float(np.max(q_table))]
+    i = int(np.argmax(grid.Q))
+    cand_s.append(float(grid.s[i]))
+    cand_q.append(float(grid.Q[i]))
+    lo, hi = grid.s[max(i - 1, 0)], grid.s[min(i + 1, grid.s.size - 1)]
+    best = minimize_scalar(lambda u: -shape.sample(np.array([u])).Q[0], bounds=(lo, hi),
+                           method="bounded", options={"xatol": 1e-12 * ell})
+    cand_s.append(float(best.x))
+    cand_q.append(float(-best.fun))
+    k = int(np.argmax(cand_q))
+    return cand_q[k], cand_s[k]
+
+
+def load_table(
+    balloon: SizedBalloon,
+    shape: Shape | None = None,
+    *,
+    n_tendons: int,
+    stations: int = 101,
+    altitude: float | None = None,
+) -> LoadTable:
+    """Tabulate the loads on one shape of ``balloon`` at evenly spaced stations.
+
+    Parameters
+    ----------
+    balloon : SizedBalloon
+        The sized balloon (gives L, lambda, b_d and the film weight).
+    shape : Shape, optional
+        The design shape (default) or an ascent shape of this balloon.
+    n_tendons : int
+        Number of tendons N, one per gore seam, >= 3.
+    stations : int
+        Number of stations from the base to the apex (both included), >= 3.
+    altitude : float, optional
+        Altitude of the shape, m, in [0, 86000]; only recorded.
+
+    Returns
+    -------
+    LoadTable
+
+    Raises
+    ------
+    InputError
+        ``n_tendons`` or ``stations`` not a whole number >= 3, a bad altitude,
+        or a shape that does not belong to ``balloon``.
+    """
+    n = _whole("n_tendons", n_tendons, 3)
+    m = _whole("stations", stations, 3)
+    if not isinstance(balloon, SizedBalloon):
+        raise InputError(f"balloon must be a SizedBalloon, got {type(balloon).__name__}")
+    if altitude is not None:
+        altitude = check_real("altitude", altitude, 0.0, ALTITUDE_MAX, unit="m")
+    shape = balloon.design if shape is None else shape
+    _check_shape_of(balloon, shape)
+
+    weight, lam_m, b_d = balloon.weight, balloon.length_scale, balloon.specific_buoyancy
+    p = shape.sample(m)
+    z = p.z.copy()
+    z[0] = 0.0  # the base is the origin by the boundary condition (not 1e-22)
+    per_tendon = 2.0 * math.pi * weight / n
+    q_max, s_max = _max_on_polynomial(shape, p.s, p.Q)
+    z_max = float(shape.sample(np.array([s_max])).z[0])
+    theta0 = shape.theta0
+    load_base = per_tendon * shape.tension_base
+    tau, a = float(shape.tau), float(shape.a)
+    volume = shape.volume * lam_m**3
+    design_area = shape.design_area * lam_m**2
+    return LoadTable(
+        altitude=altitude, sigma=float(shape.sigma), tau=tau, n_tendons=n,
+        s=p.s * lam_m, r=np.maximum(p.r, 0.0) * lam_m, z=z * lam_m,
+        theta_deg=np.degrees(p.theta), Q=p.Q * weight, tendon_load=p.Q * per_tendon,
+        pressure=tau * b_d * lam_m * (z + a),
+        gore_width=2.0 * math.pi * np.maximum(p.r_design, 0.0) * lam_m / n,
+        payload_weight=weight, length_scale=lam_m, specific_buoyancy=b_d,
+        theta0_deg=math.degrees(theta0), a=a, zero_pressure_level=-a * lam_m + 0.0,
+        length=shape.length * lam_m, height=shape.height * lam_m,
+        diameter=2.0 * shape.r_max * lam_m, cross_section=shape.cross_section * lam_m**2,
+        volume=volume, area=shape.area * lam_m**2, design_area=design_area,
+        gross_lift=tau * b_d * volume, film_weight=balloon.areal_density * G0 * design_area,
+        apex_pressure=tau * b_d * lam_m * (shape.height + a),
+        tendon_load_base=load_base, tendon_load_apex=per_tendon * shape.tension_apex,
+        tendon_load_max=per_tendon * q_max, s_at_max=s_max * lam_m, z_at_max=z_max * lam_m,
+        base_vertical_force=n * load_base * math.cos(theta0),
+    )
+
+
+def load_tables(
+    balloon: SizedBalloon,
+    states: Sequence[AscentState],
+    *,
+    n_tendons: int,
+    stations: int = 101,
+) -> tuple[LoadTable, ...]:
+    """One :class:`LoadTable` per ascent state, in the order given.
+
+    Parameters
+    ----------
+    balloon : SizedBalloon
+        The balloon the states were solved for.
+    states : sequence of AscentState
+        From :func:`envelope.sizing.ascent_states`.
+    n_tendons, stations : int
+        As for :func:`load_table`.
+
+    Raises
+    ------
+    InputError
+        As for :func:`load_table`, or a state of another balloon.
+    """
+    _whole("n_tendons", n_tendons, 3)
+    _whole("stations", stations, 3)
+    out = []
+    for i, st in enumerate(states):
+        if not isinstance(st, AscentState):
+            raise InputError(f"states[{i}] must be an AscentState, got {type(st).__name__}")
+        if st.balloon is not balloon and (st.balloon.weight != balloon.weight or
+                                          st.balloon.specific_buoyancy
+                                          != balloon.specific_buoyancy):
+            raise InputError(f"states[{i}] (altitude {st.altitude:g} m) is of another balloon")
+        out.append(load_table(balloon, st.shape, n_tendons=n_tendons, stations=stations,
+                              altitude=st.altitude))
+    return tuple(out)
+
+
+__all__ = ["COLUMN_FIELDS", "LoadTable", "load_table", "load_tables"]
