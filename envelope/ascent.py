@@ -20,7 +20,7 @@ import numpy as np
 from .errors import ConvergenceError, InputError
 from .model import N_STATES
 from .shape import AscentShape, DesignShape, SolverDiagnostics
-from .system import Systems, solve
+from .system import ASCENT_MESH, MeshSpec, Systems, solve
 from .validate import check_real
 
 #: Largest volume ratio accepted (the balloon at about 5 % of its float volume
@@ -35,7 +35,7 @@ _MAX_STEPS = 2000
 _GROW = 2.0
 
 
-def solve_ascent(design: DesignShape, tau: float) -> AscentShape:
+def solve_ascent(design: DesignShape, tau: float, *, mesh: MeshSpec = ASCENT_MESH) -> AscentShape:
     """Solve the partially inflated shape at volume ratio ``tau``.
 
     Parameters
@@ -44,6 +44,9 @@ def solve_ascent(design: DesignShape, tau: float) -> AscentShape:
         The fully inflated shape (its length and radius are reused).
     tau : float
         Volume ratio ``V_design / V``, in [1, TAU_MAX].
+    mesh : MeshSpec
+        Collocation mesh of the ascent shapes. The design radius r_d at its
+        points is the design solution's own polynomial evaluated there.
 
     Returns
     -------
@@ -56,13 +59,15 @@ def solve_ascent(design: DesignShape, tau: float) -> AscentShape:
     ConvergenceError
         The continuation could not reach tau.
     """
-    return solve_ascent_series(design, [tau])[0]
+    return solve_ascent_series(design, [tau], mesh=mesh)[0]
 
 
 def solve_ascent_series(
     design: DesignShape,
     taus: Sequence[float],
     progress: Callable[[int], None] | None = None,
+    *,
+    mesh: MeshSpec = ASCENT_MESH,
 ) -> tuple[AscentShape, ...]:
     """Solve the ascent shapes for many tau in one warm-started continuation.
 
@@ -73,6 +78,8 @@ def solve_ascent_series(
         Volume ratios in [1, TAU_MAX], in any order (duplicates allowed).
     progress : callable, optional
         Called with the number of shapes finished so far, after each one.
+    mesh : MeshSpec
+        Collocation mesh of the ascent shapes (see :func:`solve_ascent`).
 
     Returns
     -------
@@ -83,7 +90,7 @@ def solve_ascent_series(
         raise InputError("solve_ascent needs the DesignShape returned by solve_design")
     values = [check_real("tau", t, 1.0, TAU_MAX) for t in taus]
     order = sorted(range(len(values)), key=values.__getitem__)
-    walker = _BranchWalker(design)
+    walker = _BranchWalker(design, mesh)
     out: list[AscentShape | None] = [None] * len(values)
     for done, i in enumerate(order, start=1):
         out[i] = walker.reach(values[i])
@@ -95,15 +102,19 @@ def solve_ascent_series(
 class _BranchWalker:
     """Walks the ascent branch of one design shape toward growing tau."""
 
-    def __init__(self, design: DesignShape) -> None:
+    def __init__(self, design: DesignShape, mesh: MeshSpec) -> None:
         self.design = design
-        self.systems: Systems = design.mesh_spec.systems()
-        mesh = self.systems.mesh
-        self.ns = N_STATES * mesh.n_points
-        self.r_d = design.design_radius[mesh.gauss_columns()]
+        self.mesh_spec = mesh
+        self.systems: Systems = mesh.systems()
+        m = self.systems.mesh
+        self.ns = N_STATES * m.n_points
+        x0 = _design_on(design, self.systems)
+        # r_d at every column; its Gauss columns enter the equations.
+        self.design_radius = x0[2]
+        self.r_d = x0[2, m.gauss_columns()]
         # Current branch point [states..., a, ln tau] and the last few before it,
         # each with its arclength coordinate in the scaled plane (a/l, ln tau).
-        self.point = np.concatenate((design.states.T.ravel(), [0.0, 0.0]))
+        self.point = np.concatenate((x0.T.ravel(), [0.0, 0.0]))
         self.history: list[tuple[float, np.ndarray]] = [(0.0, self.point)]
         self.step = _FIRST_STEP
         self.steps = 0
@@ -155,6 +166,12 @@ class _BranchWalker:
                     break
                 sigma -= f / df
         return self._extrapolate(sigma)
+
+    def _rewind(self) -> None:
+        """Drop the current point and go back to the one before it."""
+        if len(self.history) > 1:
+            self.history.pop()
+            self.point = self.history[-1][1]
 
     def _accept(self, new: np.ndarray) -> None:
         ds = float(np.hypot(*(self._plane(new) - self._plane(self.point))))
@@ -211,10 +228,14 @@ class _BranchWalker:
                         self._accept(np.concatenate((sol, [target])))
                     return self._shape(sol[:self.ns], sol[self.ns], tau, iters, res, start)
                 if target <= lt:
-                    raise ConvergenceError(
-                        f"ascent shape for sigma = {self.design.sigma:g}, tau = {tau:g} did "
-                        "not converge between two solved branch points",
-                        {"continuation_steps": self.steps, "iterations": iters, "residual": res})
+                    # The last step jumped too far past the target to land on it
+                    # from there: step back to the point before and walk closer.
+                    self._rewind()
+                    lt = self.point[self.ns + 1]
+                    secant = self._secant()
+                    if secant is None:
+                        self.step *= 0.25
+                        continue
                 # Too far for one Newton solve: shorten the step and walk closer.
                 self.step = 0.5 * max((target - lt) / max(secant[1], 1e-12), _MIN_STEP)
             if not self._arclength_step() and self.step < _MIN_STEP:
@@ -230,7 +251,7 @@ class _BranchWalker:
         x = states.reshape(-1, N_STATES).T
         shape = AscentShape(
             sigma=self.design.sigma, tau=tau, a=float(a), length=self.design.length,
-            mesh_spec=self.design.mesh_spec, states=x, design_radius=self.design.design_radius,
+            mesh_spec=self.mesh_spec, states=x, design_radius=self.design_radius,
             diagnostics=SolverDiagnostics("collocation-continuation", 0, "converged", iters, res))
         diag = SolverDiagnostics(
             "collocation-continuation", 0, "converged", iters, res,
@@ -238,6 +259,27 @@ class _BranchWalker:
             seconds=time.perf_counter() - start)
         object.__setattr__(shape, "diagnostics", diag)
         return shape
+
+
+def _design_on(design: DesignShape, systems: Systems) -> np.ndarray:
+    """The design shape re-solved on the ascent mesh, shape (4, n_points).
+
+    Starting from the design's polynomials evaluated on this mesh, Newton
+    converges in a few iterations to the design shape's own discrete solution
+    here. The ascent equations then read r_d at their collocation points from
+    a solution on the same mesh, with no interpolation error, and the branch
+    starts exactly on the discrete design point.
+    """
+    mesh = systems.mesh
+    p = design.sample(mesh.point_t() * design.length)
+    guess = np.concatenate((np.vstack((p.theta, p.Q, p.r, p.z)).T.ravel(), [design.length]))
+    sol, ok, iters, res = solve(systems.design, systems.design_residual, guess,
+                                np.array([design.lam]))
+    if not ok:
+        raise ConvergenceError(
+            f"design shape for sigma = {design.sigma:g} did not converge on the ascent mesh",
+            {"iterations": iters, "residual": res})
+    return sol[:-1].reshape(-1, N_STATES).T
 
 
 def _is_physical(x: np.ndarray) -> bool:

@@ -13,7 +13,7 @@ from .collocation import CollocationMesh
 from .errors import ConvergenceError
 from .model import BASE_VERTICAL_TENSION, N_STATES, lam_from_sigma
 from .shape import DesignShape, SolverDiagnostics
-from .system import DEFAULT_MESH, MeshSpec, Systems, solve
+from .system import DESIGN_MESH, MeshSpec, Systems, solve
 from .validate import check_real
 
 #: Largest Sigma accepted. The solver reaches Sigma = 4 with the default mesh;
@@ -28,23 +28,28 @@ def initial_guess(mesh: CollocationMesh, sigma: float) -> np.ndarray:
     chosen so the profile closes on the axis; ``theta0`` moves from 50 deg
     (Sigma = 0) toward 90 deg (large Sigma); the length makes the guessed
     profile obey the force balance ``V = 1 + Lam*A``, and Q follows from
-    ``dQ/ds = Lam*r*cos(theta)``.
+    ``dQ/ds = Lam*r*cos(theta)``. Only the rough shape matters: Newton
+    converges from it in 5-7 iterations.
     """
     lam = lam_from_sigma(sigma)
     theta0 = math.radians(50.0 + 40.0 * (1.0 - math.exp(-1.5 * sigma)))
-    t = np.linspace(0.0, 1.0, 201)
+    t = _GUESS_T
 
     def profile(p: float) -> np.ndarray:
         return theta0 - (theta0 + math.pi / 2) * t**p
 
-    p = brentq(lambda p: np.trapezoid(np.sin(profile(p)), t), 1.0, 20.0, xtol=1e-6)
+    p = brentq(lambda p: np.trapezoid(np.sin(profile(p)), t), 1.0, 20.0, xtol=1e-4)
     theta = profile(p)
     r = cumulative_trapezoid(np.sin(theta), t, initial=0.0)
     z = cumulative_trapezoid(np.cos(theta), t, initial=0.0)
     v = np.trapezoid(math.pi * r**2 * np.cos(theta), t)
     area = np.trapezoid(2.0 * math.pi * r, t)
-    roots = np.roots([v, -lam * area, 0.0, -1.0])
-    length = max(x.real for x in roots if abs(x.imag) < 1e-9 and x.real > 0)
+    # The positive root of v*l**3 - lam*area*l**2 - 1 = 0 (increasing for l above
+    # its turning point): Newton from an upper bound.
+    length = max(lam * area / v, 1.0 / v ** (1.0 / 3.0)) + 1.0 / v ** (1.0 / 3.0)
+    for _ in range(30):
+        f = v * length**3 - lam * area * length**2 - 1.0
+        length -= f / (3.0 * v * length**2 - 2.0 * lam * area * length)
     q = BASE_VERTICAL_TENSION / math.cos(theta0) + lam * length**2 * cumulative_trapezoid(
         r * np.cos(theta), t, initial=0.0)
     tc = mesh.point_t()
@@ -53,13 +58,16 @@ def initial_guess(mesh: CollocationMesh, sigma: float) -> np.ndarray:
     return np.concatenate((x.T.ravel(), [length]))
 
 
+_GUESS_T = np.linspace(0.0, 1.0, 101)
+
+
 def _is_physical(x: np.ndarray) -> bool:
     """A natural shape leaves the base outward (0 < theta0 < pi/2), keeps r >= 0 and Q > 0."""
     theta0 = x[0, 0]
     return bool(0.0 < theta0 < math.pi / 2 and np.all(x[2] > -1e-10) and np.all(x[1] > 0.0))
 
 
-def solve_design(sigma: float, *, mesh: MeshSpec = DEFAULT_MESH) -> DesignShape:
+def solve_design(sigma: float, *, mesh: MeshSpec = DESIGN_MESH) -> DesignShape:
     """Solve the fully inflated natural shape for shape factor Sigma.
 
     Parameters
@@ -68,7 +76,7 @@ def solve_design(sigma: float, *, mesh: MeshSpec = DEFAULT_MESH) -> DesignShape:
         Smalley's shape factor, ``Sigma = (2*pi)**(1/3) * w / (b_d * lambda)``,
         in [0, SIGMA_MAX].
     mesh : MeshSpec
-        Collocation mesh; the default reaches 1e-9 in theta0 and l.
+        Collocation mesh; the default reaches about 1e-10 in theta0 and l.
 
     Returns
     -------
@@ -126,7 +134,7 @@ def _continue_in_sigma(systems: Systems, sigma: float) -> tuple[np.ndarray, bool
 
 def _design_shape(mesh: MeshSpec, sigma: float, sol: np.ndarray, iters: int, res: float,
                   steps: int, seconds: float) -> DesignShape:
-    ns = N_STATES * mesh.systems().mesh.n_points
+    ns = N_STATES * mesh.mesh().n_points
     x = sol[:ns].reshape(-1, N_STATES).T
     shape = DesignShape(
         sigma=sigma, tau=1.0, a=0.0, length=float(sol[ns]), mesh_spec=mesh, states=x,

@@ -122,7 +122,7 @@ class Shape:
     @property
     def mesh(self) -> CollocationMesh:
         """The collocation mesh the shape was solved on."""
-        return self.mesh_spec.systems().mesh
+        return self.mesh_spec.mesh()
 
     # -- scalars -------------------------------------------------------------
     @property

@@ -101,13 +101,10 @@ class Systems:
 
 @dataclass(frozen=True)
 class MeshSpec:
-    """Collocation mesh settings, shared by the design and ascent solvers.
+    """Collocation mesh settings: K intervals of Gauss-Legendre degree d.
 
-    The default (40 intervals of degree 4, refined toward both poles, see
-    :meth:`CollocationMesh.two_sided`) holds theta0, l and a to 2e-8 of a
-    mesh four times finer over Sigma 0-3 and tau 1-1000. The ascent shapes
-    are solved on their design's mesh, so r_d at the collocation points is
-    the design solution itself.
+    See :meth:`CollocationMesh.two_sided` for the grading; ratios of 1 give a
+    uniform mesh.
     """
 
     intervals: int = 40
@@ -116,9 +113,9 @@ class MeshSpec:
     base_ratio: float = 4.0
     apex_ratio: float = 20.0
 
-    def build(self) -> CollocationMesh:
-        return CollocationMesh.two_sided(self.intervals, self.degree, self.base_fraction,
-                                         self.base_ratio, self.apex_ratio)
+    def mesh(self) -> CollocationMesh:
+        """The mesh (built once, then cached)."""
+        return _mesh(self)
 
     def systems(self) -> Systems:
         """The compiled systems of this mesh (built on first use, then cached)."""
@@ -130,13 +127,30 @@ class MeshSpec:
                         self.base_ratio, self.apex_ratio)
 
 
-DEFAULT_MESH = MeshSpec()
+#: The design shape is smooth from pole to pole: 20 uniform intervals hold
+#: theta0 and l to about 1e-10 of a mesh eight times finer, and solve fast.
+DESIGN_MESH = MeshSpec(20, 4, 0.25, 1.0, 1.0)
+
+#: Ascent shapes need the mesh refined toward both poles: just below float at
+#: large Sigma the film bends sharply near the base, and at large tau the gas
+#: bubble shrinks into the top few percent of the meridian. 40 intervals hold
+#: theta0 and a to 2e-8 of a mesh four times finer over Sigma 0-3, tau 1-1000.
+ASCENT_MESH = MeshSpec(40, 4, 0.25, 4.0, 20.0)
+
+#: The default mesh of :func:`envelope.design.solve_design`.
+DEFAULT_MESH = DESIGN_MESH
+
+
+@lru_cache(maxsize=16)
+def _mesh(spec: MeshSpec) -> CollocationMesh:
+    return CollocationMesh.two_sided(spec.intervals, spec.degree, spec.base_fraction,
+                                     spec.base_ratio, spec.apex_ratio)
 
 
 @lru_cache(maxsize=8)
 def build_systems(spec: MeshSpec) -> Systems:
     """Build (once per mesh, then cached) the three systems of a mesh."""
-    mesh = spec.build()
+    mesh = spec.mesh()
     n = mesh.n_points
     ns = N_STATES * n
     g = list(mesh.gauss_columns())
