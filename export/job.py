@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from envelope.errors import InputError
+from envelope.loads import LoadTable, load_table, load_tables
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
 from gores import GorePattern, cut_gores
 
@@ -26,13 +27,18 @@ from .dxf import dxf_text
 from .mesh import display_meridian, revolve
 from .meshfiles import glb_bytes, stl_bytes
 from .mission import Mission
+from .plots import gore_png, profiles_png, tendon_load_png
+from .report import report_markdown
 from .svg import svg_text
+from .tables import ascent_table_csv, load_table_csv, load_tables_json, load_tables_markdown
 from .usd import usda_text
 
 #: Stations of the dense design meridian the gores are cut from.
 GORE_STATIONS = 2001
 #: Stations of the meridians revolved into meshes and USD frames.
 MESH_STATIONS = 81
+#: Stations of the load tables.
+LOAD_STATIONS = 101
 #: Azimuthal segments of the smooth STL/GLB mesh (volume within 4e-4).
 MESH_SEGMENTS = 128
 
@@ -144,31 +150,54 @@ def run_job(
     floor = 1e-3 * balloon.diameter / 2.0
     frames = [(s.altitude, display_meridian(balloon.meridian(s.shape, stations), floor))
               for s in states]
+    design_table = load_table(balloon, n_tendons=n, stations=LOAD_STATIONS)
+    tables = load_tables(balloon, states, n_tendons=n, stations=LOAD_STATIONS)
+    summary = job_summary(mission, balloon, states, tables, gores)
+
     products: dict[str, bytes] = {
+        "summary.json": (json.dumps(summary, indent=2) + "\n").encode("utf-8"),
+        "report.md": b"",  # filled in last: it links every other file
+        "loads_design.csv": load_table_csv(design_table).encode("utf-8"),
+        "loads.json": load_tables_json(design_table, tables).encode("utf-8"),
+        "loads.md": load_tables_markdown(design_table, tables,
+                                         title=f"Load tables: {mission.name}").encode("utf-8"),
+        "ascent.csv": ascent_table_csv(states).encode("utf-8"),
         "gore.dxf": dxf_text(gores).encode("utf-8"),
         "gore.svg": svg_text(gores).encode("utf-8"),
         "gore_cutting_table.csv": cutting_table_text(gores).encode("utf-8"),
         "balloon.stl": stl_bytes(mesh),
         "balloon.glb": glb_bytes(mesh),
         "balloon.usda": usda_text(design_m, n, frames, segments=n).encode("utf-8"),
+        "profiles.png": profiles_png(*_family(states)),
+        "tendon_load.png": tendon_load_png(*_family(states)[:1], balloon.weight,
+                                           balloon.length_scale, n, _family(states)[1]),
+        "gore.png": gore_png(gores),
     }
-    summary = job_summary(mission, balloon, states, gores)
-    summary["n_files"] = len(products) + 1
-    summary["job_seconds"] = round(time.perf_counter() - start, 3)
-    products["summary.json"] = (json.dumps(summary, indent=2) + "\n").encode("utf-8")
+    products["report.md"] = report_markdown(summary, states, tables,
+                                            list(products)).encode("utf-8")
     _make_folder(out)
     files = tuple(write_bytes(out / name, data) for name, data in products.items())
     return JobResult(mission, balloon, states, gores, summary, files,
                      time.perf_counter() - start)
 
 
+def _family(states: tuple[AscentState, ...], most: int = 9) -> tuple[list, list[str]]:
+    """About ``most`` shapes of the ascent for the figures (float first), with labels."""
+    step = max(1, math.ceil((len(states) - 1) / (most - 1)))
+    picked = [states[-1]] + list(states[-1 - step::-step])
+    labels = [f"{s.altitude / 1000:.1f} km, tau = {s.tau:.3g}" for s in picked]
+    labels[0] = f"float {labels[0]}"
+    return [s.shape for s in picked], labels
+
+
 def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentState, ...],
-                gores: GorePattern) -> dict:
+                tables: tuple[LoadTable, ...], gores: GorePattern) -> dict:
     """The ``summary.json`` object (SPEC section 7 keys first, SI units)."""
     d = balloon.design
     n = gores.count
     float_state = states[-1]
     apex_total = 2.0 * math.pi * d.tension_apex * balloon.weight
+    worst = max(tables, key=lambda t: t.tendon_load_max)
     out = {
         "mission": mission.name,
         "sigma": d.sigma,
@@ -199,6 +228,10 @@ def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentSta
         "gore_film_mass_kg": gores.film_mass,
         "apex_tendon_load_N": apex_total / n,
         "base_tendon_load_N": 2.0 * math.pi * d.tension_base * balloon.weight / n,
+        "max_tendon_load_N": worst.tendon_load_max,
+        "max_tendon_load_s_m": worst.s_at_max,
+        "max_tendon_load_altitude_m": worst.altitude,
+        "max_cross_section_m2": max(s.cross_section for s in states),
         "launch_altitude_m": states[0].altitude,
         "launch_tau": states[0].tau,
         "launch_volume_m3": states[0].volume,

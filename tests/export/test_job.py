@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -83,6 +84,33 @@ def test_gore_files_read_back(job):
     assert root.get("width").endswith("mm")
     table = np.genfromtxt(out / "gore_cutting_table.csv", delimiter=",", names=True)
     assert table.size >= 3
+
+
+def test_report_links_every_file_and_figure(job):
+    out = job.files[0].parent
+    text = (out / "report.md").read_text()
+    links = set(re.findall(r"\]\(([^)]+)\)", text))
+    names = {p.name for p in job.files}
+    assert links <= names, links - names
+    assert names - {"report.md"} <= links
+    for png in ("profiles.png", "tendon_load.png", "gore.png"):
+        assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # One ascent row per altitude, launch to float.
+    rows = [ln for ln in text.splitlines() if ln.startswith("| ") and ln.count("|") == 11]
+    assert len(rows) == len(job.states) + 1  # with the header row
+
+
+def test_load_tables_match_the_summary(job):
+    out = job.files[0].parent
+    loads = json.loads((out / "loads.json").read_text())
+    assert len(loads["ascent"]) == len(job.states)
+    design = loads["design"]["summary"]
+    assert design["apex_tension_total_N"] == pytest.approx(job.summary["apex_tension_N"])
+    # The base fitting carries the payload: N tendons x vertical load = L.
+    assert design["base_vertical_force_N"] == pytest.approx(
+        job.mission.payload.mass * 9.80665, rel=1e-9)
+    table = np.genfromtxt(out / "loads_design.csv", delimiter=",", names=True)
+    assert table["tendon_load_N"].max() == pytest.approx(design["tendon_load_max_N"], rel=1e-5)
 
 
 def test_light_example_runs(tmp_path):

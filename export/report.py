@@ -1,0 +1,136 @@
+"""The job's report: one Markdown page with the summary, the figures and links to every file."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+from envelope.loads import LoadTable
+from envelope.sizing import AscentState
+
+#: What each product file is, and which program opens it.
+FILE_NOTES: dict[str, str] = {
+    "summary.json": "key figures (SI), for scripts",
+    "report.md": "this report",
+    "loads_design.csv": "load table of the float shape by station (spreadsheet)",
+    "loads.json": "load tables of the float shape and every ascent altitude (scripts)",
+    "loads.md": "load tables for review (any Markdown viewer)",
+    "ascent.csv": "the ascent by altitude: tau, shape, zero-pressure level, apex pressure",
+    "gore.dxf": "gore cutting pattern in mm, layers CUT/SEAL/STATIONS/TEXT (CAD, plotter/cutter)",
+    "gore.svg": "gore pattern at true scale (browser, Inkscape)",
+    "gore_cutting_table.csv": "cut and finished half widths by station (cutting table)",
+    "balloon.stl": "float shape, binary STL in metres (slicers, CAD, MeshLab)",
+    "balloon.glb": "float shape, glTF binary, Y up (browsers, Blender)",
+    "balloon.usda": "USD scene: envelope, gores, tendons, loads, ascent animation "
+                    "(usdview, Blender, Omniverse)",
+    "profiles.png": "figure: float shape and ascent family",
+    "tendon_load.png": "figure: tendon load along the meridian",
+    "gore.png": "figure: gore outline",
+}
+
+
+def _row(label: str, value: str, unit: str = "") -> str:
+    return f"| {label} | {value} | {unit} |"
+
+
+def report_markdown(summary: Mapping, states: Sequence[AscentState],
+                    tables: Sequence[LoadTable], files: Sequence[str]) -> str:
+    """The report page.
+
+    Parameters
+    ----------
+    summary : mapping
+        The ``summary.json`` object.
+    states : sequence of AscentState
+        The ascent, launch to float.
+    tables : sequence of LoadTable
+        The load table of each state (same order).
+    files : sequence of str
+        Names of every file the job writes, linked from the report.
+    """
+    s = summary
+    lines = [
+        f"# Balloon design report: {s['mission']}",
+        "",
+        f"Natural-shape zero-pressure balloon for a {s['payload_mass_kg']:g} kg payload "
+        f"floating at {s['float_altitude_m']:g} m on {s['gas']}, envelope areal density "
+        f"{s['areal_density_kg_m2']:g} kg/m^2.",
+        "",
+        "## Summary",
+        "",
+        "| Quantity | Value | Unit |",
+        "|:--|--:|:--|",
+        _row("Shape factor Sigma", f"{s['sigma']:.5f}"),
+        _row("Length scale lambda = (L/b_d)^(1/3)", f"{s['lambda_m']:.3f}", "m"),
+        _row("Volume at float", f"{s['volume_m3']:,.0f}", "m^3"),
+        _row("Surface area", f"{s['surface_area_m2']:,.0f}", "m^2"),
+        _row("Diameter", f"{s['diameter_m']:.2f}", "m"),
+        _row("Height (base to apex)", f"{s['height_m']:.2f}", "m"),
+        _row("Meridian length", f"{s['meridian_length_m']:.3f}", "m"),
+        _row("Base angle theta0", f"{s['theta0_deg']:.3f}", "deg"),
+        _row("Gores", f"{s['n_gores']}", ""),
+        _row("Gore length (between fittings)", f"{s['gore_length_m']:.3f}", "m"),
+        _row("Gore width, finished / cut", f"{s['gore_max_width_m']:.4f} / "
+             f"{s['gore_cut_width_m']:.4f}", "m"),
+        _row("Film mass (envelope area x areal density)", f"{s['film_mass_kg']:,.1f}", "kg"),
+        _row("Film cut, allowances included", f"{s['gore_film_mass_kg']:,.1f}", "kg"),
+        _row("Gross lift at float", f"{s['gross_lift_N']:,.0f}", "N"),
+        _row("Lift gas mass", f"{s['gas_mass_kg']:,.1f}", "kg"),
+        _row("Largest tendon load", f"{s['max_tendon_load_N']:,.1f}",
+             f"N, at {s['max_tendon_load_altitude_m']:g} m altitude, "
+             f"s = {s['max_tendon_load_s_m']:.2f} m"),
+        _row("Apex tension, all tendons, at float", f"{s['apex_tension_N']:,.1f}", "N"),
+        _row("Apex differential pressure at float", f"{s['apex_pressure_Pa']:.3f}", "Pa"),
+        _row("Largest cross-section in ascent", f"{s['max_cross_section_m2']:,.0f}", "m^2"),
+        "",
+        "## Shape",
+        "",
+        "Float shape (bold) and the partially inflated shapes of the ascent, "
+        "in units of lambda, base at the origin.",
+        "",
+        "![profiles](profiles.png)",
+        "",
+        "## Tendon loads",
+        "",
+        f"Load on each of the {s['n_gores']} tendons, 2*pi*Q*L/N, along the meridian.",
+        "",
+        "![tendon load](tendon_load.png)",
+        "",
+        "## Ascent",
+        "",
+        "| Altitude (m) | tau | theta0 (deg) | Zero-pressure level (m) | Height (m) | "
+        "Diameter (m) | Cross-section (m^2) | Volume (m^3) | Apex pressure (Pa) | "
+        "Max tendon load (N) |",
+        "|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|",
+    ]
+    for st, t in zip(states, tables, strict=True):
+        lines.append(
+            f"| {st.altitude:,.0f} | {st.tau:.4g} | {_angle(math.degrees(st.shape.theta0))} | "
+            f"{st.zero_pressure_level:.2f} | {st.height:.2f} | {st.diameter:.2f} | "
+            f"{st.cross_section:,.0f} | {st.volume:,.0f} | {st.apex_pressure:.3f} | "
+            f"{t.tendon_load_max:,.1f} |")
+    lines += [
+        "",
+        "## Gore pattern",
+        "",
+        "![gore](gore.png)",
+        "",
+        "## Files",
+        "",
+        "| File | What it is |",
+        "|:--|:--|",
+    ]
+    lines += [f"| [{name}]({name}) | {FILE_NOTES.get(name, '')} |" for name in files]
+    lines += [
+        "",
+        "Model: natural shape (no hoop stress, inextensible meridian, hydrostatic "
+        "differential pressure), solved by Gauss-Legendre collocation; see the README "
+        "for the equations, the references and the accuracy.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _angle(deg: float) -> str:
+    # Far below float theta0 is of order 1e-20 deg, at times with a rounding sign.
+    return f"{0.0 if abs(deg) < 5e-4 else deg:.3f}"
