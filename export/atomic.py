@@ -1,10 +1,69 @@
-"""Atomic file writes: serialise first, then write a temporary file and rename it."""
+"""Atomic file writes: serialise first, then write temporary files and rename them."""
 
 from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Mapping
 from pathlib import Path
+
+
+def _stage(path: Path, data: bytes) -> str:
+    """Write ``data`` to a new temporary file beside ``path``; return its name."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        # mkstemp creates the file 0600; give it the mode a plain open() would.
+        os.fchmod(fd, 0o666 & ~_umask())
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+    except BaseException:
+        _remove(tmp)
+        raise
+    return tmp
+
+
+def _remove(tmp: str) -> None:
+    try:
+        os.unlink(tmp)
+    except FileNotFoundError:
+        pass
+
+
+def write_files(folder: str | os.PathLike[str], products: Mapping[str, bytes]) -> list[Path]:
+    """Write several files into ``folder`` all or nothing, as far as a file system allows.
+
+    Every file is first written in full to a temporary file beside its target;
+    only when all of them are written are they renamed over their targets. If
+    any write fails (disk full, I/O error), the temporary files are removed
+    and the folder is left exactly as it was.
+
+    Parameters
+    ----------
+    folder : path
+        Existing folder.
+    products : mapping of str to bytes
+        File name (no folder part) to content, in writing order.
+
+    Returns
+    -------
+    list of Path
+        The files written, in order.
+    """
+    folder = Path(folder)
+    staged: list[tuple[str, Path]] = []
+    try:
+        for name, data in products.items():
+            target = folder / name
+            staged.append((_stage(target, data), target))
+    except BaseException:
+        for tmp, _ in staged:
+            _remove(tmp)
+        raise
+    for tmp, target in staged:
+        os.replace(tmp, target)
+    return [target for _, target in staged]
 
 
 def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
@@ -15,20 +74,11 @@ def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     removed and ``path`` is left as it was.
     """
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    tmp = _stage(path, data)
     try:
-        # mkstemp creates the file 0600; give it the mode a plain open() would.
-        os.fchmod(fd, 0o666 & ~_umask())
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
+        _remove(tmp)
         raise
     return path
 

@@ -1,9 +1,10 @@
 """The main job: a mission file in, every design product out (``balloon design``).
 
 All products are computed and serialised in memory first; only then are the
-files written, each atomically (temporary file, then rename). A bad input or
-a failed solve therefore writes nothing, and a write that fails half-way
-leaves the files already in the folder as they were.
+files written, all or nothing (:func:`export.atomic.write_files`: every file
+to a temporary file, then all renamed). A bad input or a failed solve
+therefore writes nothing, and a write that fails half-way leaves the folder
+as it was.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from envelope.loads import LoadTable, load_table, load_tables
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
 from gores import GorePattern, cut_gores
 
-from .atomic import write_bytes
+from .atomic import write_files
 from .cutting_table import cutting_table_text
 from .dxf import dxf_text
 from .mesh import display_meridian, revolve
@@ -176,7 +177,7 @@ def run_job(
     products["report.md"] = report_markdown(summary, states, tables,
                                             list(products)).encode("utf-8")
     _make_folder(out)
-    files = tuple(write_bytes(out / name, data) for name, data in products.items())
+    files = tuple(write_files(out, products))
     return JobResult(mission, balloon, states, gores, summary, files,
                      time.perf_counter() - start)
 

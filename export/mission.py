@@ -52,7 +52,7 @@ class KeySpec:
 
 MISSION_KEYS: tuple[KeySpec, ...] = (
     KeySpec("name", "string", "", "file name stem", "non-empty",
-            "Mission name, used in reports and output file names."),
+            "Mission name, used in the report and summary."),
     KeySpec("payload.mass", "number", "kg", None, "> 0",
             "Suspended mass: everything hung from the base fitting.", True),
     KeySpec("envelope.areal_density", "number", "kg/m^2", None, "> 0",
