@@ -5,7 +5,8 @@
 ``balloon design [MISSION.toml] --out DIR``
     the whole job on a mission file, or on the built-in example mission.
 
-Exit status: 0 done; 2 bad input (one line on stderr naming the value and its
+Exit status: 0 done; 1 a file could not be written (nothing is left
+half-written); 2 bad input (one line on stderr naming the value and its
 allowed range, no traceback, no files written); 3 a solver did not converge
 (its diagnostics on stderr).
 """
@@ -20,6 +21,7 @@ from collections.abc import Sequence
 from envelope.errors import BalloonError, ConvergenceError, InputError
 from envelope.validate import check_real
 
+EXIT_FAILURE = 1
 EXIT_INPUT = 2
 EXIT_CONVERGENCE = 3
 
@@ -147,7 +149,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_CONVERGENCE
     except BalloonError as exc:
         print(f"balloon: error: {exc}", file=sys.stderr)
-        return 1
+        return EXIT_FAILURE
+    except OSError as exc:
+        # A file that could not be written (disk full, I/O error): nothing was
+        # left half-written (see export.atomic.write_files).
+        where = f" {exc.filename}" if exc.filename else ""
+        print(f"balloon: error: could not write{where}: {exc.strerror or exc}", file=sys.stderr)
+        return EXIT_FAILURE
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:
