@@ -6,7 +6,6 @@ import math
 import time
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid
 from scipy.optimize import brentq
 
 from .collocation import CollocationMesh
@@ -38,20 +37,20 @@ def initial_guess(mesh: CollocationMesh, sigma: float) -> np.ndarray:
     def profile(p: float) -> np.ndarray:
         return theta0 - (theta0 + math.pi / 2) * t**p
 
-    p = brentq(lambda p: np.trapezoid(np.sin(profile(p)), t), 1.0, 20.0, xtol=1e-4)
+    p = brentq(lambda p: _trapezoid(np.sin(profile(p))), 1.0, 20.0, xtol=1e-4)
     theta = profile(p)
-    r = cumulative_trapezoid(np.sin(theta), t, initial=0.0)
-    z = cumulative_trapezoid(np.cos(theta), t, initial=0.0)
-    v = np.trapezoid(math.pi * r**2 * np.cos(theta), t)
-    area = np.trapezoid(2.0 * math.pi * r, t)
+    r = _cumulative(np.sin(theta))
+    z = _cumulative(np.cos(theta))
+    v = _trapezoid(math.pi * r**2 * np.cos(theta))
+    area = _trapezoid(2.0 * math.pi * r)
     # The positive root of v*l**3 - lam*area*l**2 - 1 = 0 (increasing for l above
     # its turning point): Newton from an upper bound.
     length = max(lam * area / v, 1.0 / v ** (1.0 / 3.0)) + 1.0 / v ** (1.0 / 3.0)
     for _ in range(30):
         f = v * length**3 - lam * area * length**2 - 1.0
         length -= f / (3.0 * v * length**2 - 2.0 * lam * area * length)
-    q = BASE_VERTICAL_TENSION / math.cos(theta0) + lam * length**2 * cumulative_trapezoid(
-        r * np.cos(theta), t, initial=0.0)
+    q = BASE_VERTICAL_TENSION / math.cos(theta0) + lam * length**2 * _cumulative(
+        r * np.cos(theta))
     tc = mesh.point_t()
     x = np.vstack([np.interp(tc, t, theta), np.interp(tc, t, q),
                    np.interp(tc, t, r) * length, np.interp(tc, t, z) * length])
@@ -59,6 +58,20 @@ def initial_guess(mesh: CollocationMesh, sigma: float) -> np.ndarray:
 
 
 _GUESS_T = np.linspace(0.0, 1.0, 101)
+_GUESS_H = float(_GUESS_T[1])
+
+
+# Trapezoid rules on the guess grid, in plain numpy: scipy's general versions
+# cost more than the rest of the guess together.
+def _trapezoid(f: np.ndarray) -> float:
+    return _GUESS_H * (float(f.sum()) - 0.5 * (f[0] + f[-1]))
+
+
+def _cumulative(f: np.ndarray) -> np.ndarray:
+    out = np.empty_like(f)
+    out[0] = 0.0
+    np.cumsum(0.5 * _GUESS_H * (f[1:] + f[:-1]), out=out[1:])
+    return out
 
 
 def _is_physical(x: np.ndarray) -> bool:
