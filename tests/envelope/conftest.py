@@ -1,0 +1,69 @@
+"""Shared fixtures of the shape-solver tests: reference tables and solved designs.
+
+Designs are solved once per test session (a dict keyed by Sigma and mesh), so
+the design, ascent and shooting tests do not solve the same shape twice.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from envelope.design import solve_design
+from envelope.shape import DesignShape
+from envelope.shooting import ShootingResult, shoot_design
+from envelope.system import DEFAULT_MESH, MeshSpec
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+def read_reference(name: str) -> list[dict[str, str]]:
+    """Rows of a reference CSV in ``tests/data``, skipping its ``#`` header comments.
+
+    Parameters
+    ----------
+    name : str
+        File name, e.g. ``"design_sigma_0_1.csv"``.
+
+    Returns
+    -------
+    list of dict
+        One dict per row, keyed by the column names, values as printed.
+    """
+    with (DATA / name).open(newline="") as fh:
+        lines = [line for line in fh if line.strip() and not line.startswith("#")]
+    return list(csv.DictReader(lines))
+
+
+DesignFactory = Callable[..., DesignShape]
+
+
+@pytest.fixture(scope="session")
+def design_at() -> DesignFactory:
+    """``design_at(sigma, mesh=DEFAULT_MESH)``: the solved design, cached for the session."""
+    cache: dict[tuple[float, MeshSpec], DesignShape] = {}
+
+    def get(sigma: float, mesh: MeshSpec = DEFAULT_MESH) -> DesignShape:
+        key = (float(sigma), mesh)
+        if key not in cache:
+            cache[key] = solve_design(float(sigma), mesh=mesh)
+        return cache[key]
+
+    return get
+
+
+@pytest.fixture(scope="session")
+def shot_design_at() -> Callable[[float], ShootingResult]:
+    """``shot_design_at(sigma)``: the scipy shooting design, cached for the session."""
+    cache: dict[float, ShootingResult] = {}
+
+    def get(sigma: float) -> ShootingResult:
+        key = float(sigma)
+        if key not in cache:
+            cache[key] = shoot_design(key)
+        return cache[key]
+
+    return get
