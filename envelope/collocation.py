@@ -43,7 +43,7 @@ class CollocationMesh:
 
     def __post_init__(self) -> None:
         b = readonly(self.breaks)
-        if b.ndim != 1 or b.size < 2 or b[0] != 0.0 or b[-1] != 1.0 or np.any(np.diff(b) <= 0):
+        if b.ndim != 1 or b.size < 2 or b[0] != 0.0 or b[-1] != 1.0 or not np.all(np.diff(b) > 0):
             raise InputError("mesh breaks must rise strictly from 0 to 1")
         if not 1 <= self.degree <= 9:
             raise InputError(f"collocation degree = {self.degree} is out of range; allowed [1, 9]")

@@ -283,6 +283,9 @@ def load_table(
 
     weight, lam_m, b_d = balloon.weight, balloon.length_scale, balloon.specific_buoyancy
     p = shape.sample(m)
+    # The gore width is that of the design gore (what is cut) at the same arc
+    # length, from the design solution itself.
+    r_d = p.r if shape is balloon.design else balloon.design.sample(p.s).r
     z = p.z.copy()
     z[0] = 0.0  # the base is the origin by the boundary condition (not 1e-22)
     per_tendon = 2.0 * math.pi * weight / n
@@ -298,7 +301,7 @@ def load_table(
         s=p.s * lam_m, r=np.maximum(p.r, 0.0) * lam_m, z=z * lam_m,
         theta_deg=np.degrees(p.theta), Q=p.Q * weight, tendon_load=p.Q * per_tendon,
         pressure=tau * b_d * lam_m * (z + a),
-        gore_width=2.0 * math.pi * np.maximum(p.r_design, 0.0) * lam_m / n,
+        gore_width=2.0 * math.pi * np.maximum(r_d, 0.0) * lam_m / n,
         payload_weight=weight, length_scale=lam_m, specific_buoyancy=b_d,
         theta0_deg=math.degrees(theta0), a=a, zero_pressure_level=-a * lam_m + 0.0,
         length=shape.length * lam_m, height=shape.height * lam_m,

@@ -222,6 +222,11 @@ class Shape:
     def sample(self, s: np.ndarray | int = 201) -> ShapeSample:
         """Evaluate the solution at arc lengths ``s``.
 
+        At the mesh nodes the collocation solution is accurate to order 2d
+        (about 1e-10 on the default meshes); between them the collocation
+        polynomials are accurate to order d + 1 (a few 1e-7 relative on the
+        default meshes), ample for tables, gores and meshes.
+
         Parameters
         ----------
         s : ndarray, shape (n,), or int

@@ -98,8 +98,7 @@ def test_layout_of_columns() -> None:
         [0.0, 0.5, 0.9],  # does not end at 1
         [0.0],  # a single point
         [[0.0, 1.0], [0.0, 1.0]],  # not one-dimensional
-        pytest.param([0.0, math.nan, 1.0], marks=pytest.mark.xfail(
-            strict=True, reason="solver bug: NaN breaks pass the check (NaN <= 0 is False)")),
+        [0.0, math.nan, 1.0],  # NaN (NaN <= 0 is False: the check must not rely on it)
     ],
     ids=["decreasing", "repeated", "start", "end", "single", "2d", "nan"],
 )
