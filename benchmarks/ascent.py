@@ -70,15 +70,15 @@ def _one_sigma(sigma: float, taus: Sequence[float], cold: Sequence[float], repea
     for tau in cold:
         t = time_call(lambda tau=tau: solve_ascent(design, tau), repeat)
         i = list(taus).index(tau)
-        base_s = float(base.seconds[i])
+        base_s, base_a = float(base.seconds[i]), float(base.a[i])
         if cold_single:
             single = ascent_continuation(profile_t.result, [tau], time_limit=time_limit)
-            base_s = float(single.seconds[0])
+            base_s, base_a = float(single.seconds[0]), float(single.a[0])
         cold_rows.append({
             "sigma": sigma, "tau": tau, "collocation_ms": t.median_ms,
             "collocation_steps": t.result.diagnostics.continuation_steps,
             "baseline_ms": 1e3 * base_s, "ratio": ratio(base_s, t.median),
-            "d_a": float(d_a[i]), "a": t.result.a, "theta0": t.result.theta0,
+            "d_a": abs(base_a - t.result.a), "a": t.result.a, "theta0": t.result.theta0,
         })
     return {
         "sigma": sigma,
