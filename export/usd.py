@@ -295,11 +295,16 @@ def usda_text(
     UsdError
         The validators report errors.
     """
+    return _validated_stage(design, n_gores, frames, **options).GetRootLayer().ExportToString()
+
+
+def _validated_stage(design: Meridian, n_gores: int, frames: Sequence[tuple[float, Meridian]],
+                     **options: float | int | None) -> Usd.Stage:
     stage = build_stage(design, n_gores, frames, **options)
     errors = validate_stage(stage)
     if errors:
         raise UsdError("USD validation failed: " + "; ".join(errors))
-    return stage.GetRootLayer().ExportToString()
+    return stage
 
 
 def write_usd(
@@ -329,17 +334,8 @@ def write_usd(
     suffix = path.suffix.lower()
     if suffix not in (".usda", ".usdc", ".usd"):
         raise InputError(f"USD file suffix {path.suffix!r} is not one of .usda, .usdc, .usd")
-    stage = build_stage(
-        design,
-        n_gores,
-        frames,
-        segments=segments,
-        tendon_width=tendon_width,
-        playback_seconds=playback_seconds,
-    )
-    errors = validate_stage(stage)
-    if errors:
-        raise UsdError("USD validation failed: " + "; ".join(errors))
+    stage = _validated_stage(design, n_gores, frames, segments=segments,
+                             tendon_width=tendon_width, playback_seconds=playback_seconds)
     layer = stage.GetRootLayer()
     if suffix == ".usda":
         return write_text(path, layer.ExportToString())
