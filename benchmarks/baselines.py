@@ -1,7 +1,8 @@
 """Scipy baselines for the benchmarks, independent of the CasADi collocation code.
 
 - Design: :func:`design_baseline` wraps :func:`envelope.shooting.shoot_design`
-  (DOP853 shooting, Brent on theta0).
+  (DOP853 shooting, Brent on theta0), the independent method of the tests;
+  :func:`design_bvp` solves the same problem with solve_bvp.
 - Ascent: :func:`ascent_continuation` solves the ascent boundary value problem
   with :func:`scipy.integrate.solve_bvp` by natural continuation in tau from
   the design shape. The design radius ``r_d(s)`` comes from the shooting design
@@ -69,6 +70,48 @@ def design_baseline(sigma: float) -> ShootingResult:
         theta0, length and the apex state of the shooting solution.
     """
     return shoot_design(sigma)
+
+
+def design_bvp(sigma: float, nodes: int = 41) -> tuple[float, float, bool]:
+    """Design shape by :func:`scipy.integrate.solve_bvp`, the other scipy method.
+
+    The unknowns are theta, Q, r, z on the normalised arc t = s/l with the
+    length l as an unknown parameter; the start is the same closed-profile
+    guess the collocation solver uses (plain numpy, :func:`initial_guess`),
+    and the tolerance is BVP_TOL.
+
+    Returns
+    -------
+    (theta0, length, success)
+    """
+    lam = lam_from_sigma(sigma)
+    t = np.linspace(0.0, 1.0, nodes)
+    guess = _design_guess(sigma, t)
+
+    def fun(_t: np.ndarray, y: np.ndarray, p: np.ndarray) -> np.ndarray:
+        d = shape_rhs(y[0], y[1], y[2], y[3], lam=lam, tau=1.0, a=0.0, r_d=y[2], xp=np)
+        return p[0] * np.vstack(d)
+
+    def bc(ya: np.ndarray, yb: np.ndarray, _p: np.ndarray) -> np.ndarray:
+        return np.array([ya[2], ya[3], ya[1] * math.cos(ya[0]) - BASE_VERTICAL_TENSION,
+                         yb[0] + math.pi / 2, yb[2]])
+
+    sol = solve_bvp(fun, bc, t, guess[0], p=[guess[1]], tol=BVP_TOL,
+                    max_nodes=BVP_MAX_NODES)
+    return float(sol.sol(0.0)[0]), float(sol.p[0]), bool(sol.success)
+
+
+def _design_guess(sigma: float, t: np.ndarray) -> tuple[np.ndarray, float]:
+    from envelope.collocation import CollocationMesh
+    from envelope.design import initial_guess
+
+    # A one-interval degree-1 "mesh" has columns at t = 0, 1/2 and 1: use the
+    # guess function's own profile, interpolated onto t.
+    mesh = CollocationMesh(np.linspace(0.0, 1.0, 101), 1)
+    g = initial_guess(mesh, sigma)
+    x = g[:-1].reshape(-1, 4).T
+    tc = mesh.point_t()
+    return np.vstack([np.interp(t, tc, row) for row in x]), float(g[-1])
 
 
 @dataclass(frozen=True)
