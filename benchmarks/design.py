@@ -1,10 +1,11 @@
-"""Benchmark: design shapes by collocation against the scipy shooting baseline.
+"""Benchmark: design shapes by collocation against the scipy baselines.
 
 For Sigma = 0, 0.1, ..., 3 it times :func:`envelope.design.solve_design`
 (median of ``repeat`` solves, after the one-time CasADi build, which is
-timed on its own) and :func:`benchmarks.baselines.design_baseline`
-(shooting, DOP853 rtol 1e-12, Brent on theta0) in the same run, and reports
-how far apart the two methods' theta0 and l are.
+timed on its own), :func:`benchmarks.baselines.design_baseline` (shooting,
+DOP853 rtol 1e-12, Brent on theta0: the independent method of the tests) and
+:func:`benchmarks.baselines.design_bvp` (solve_bvp, tol 1e-8) in the same
+run, and reports how far apart the methods' theta0 and l are.
 
 Usage::
 
@@ -20,9 +21,9 @@ from typing import Any
 import numpy as np
 
 from envelope.design import solve_design
-from envelope.system import DEFAULT_MESH, build_systems
+from envelope.system import DESIGN_MESH, build_systems
 
-from .baselines import design_baseline
+from .baselines import design_baseline, design_bvp
 from .common import environment, environment_line, markdown_table, median, ratio, time_call
 
 #: Sigma values of the full run and of ``--quick``.
@@ -37,7 +38,7 @@ def time_build() -> dict[str, float]:
     something earlier in the process built them.
     """
     build_systems.cache_clear()
-    build = time_call(DEFAULT_MESH.systems)
+    build = time_call(DESIGN_MESH.systems)
     first = time_call(lambda: solve_design(1.0))
     return {"build_s": build.median, "first_solve_ms": first.median_ms}
 
@@ -70,6 +71,7 @@ def run(repeat: int = 5, quick: bool = False, sigmas: tuple[float, ...] | None =
     for sigma in sigmas:
         ours = time_call(lambda s=sigma: solve_design(s), repeat)
         base = time_call(lambda s=sigma: design_baseline(s), baseline_repeat)
+        bvp = time_call(lambda s=sigma: design_bvp(s), baseline_repeat)
         shape, shot = ours.result, base.result
         rows.append({
             "sigma": sigma,
@@ -77,6 +79,10 @@ def run(repeat: int = 5, quick: bool = False, sigmas: tuple[float, ...] | None =
             "collocation_min_ms": 1e3 * ours.min,
             "baseline_ms": base.median_ms,
             "ratio": ratio(base.median, ours.median),
+            "bvp_ms": bvp.median_ms,
+            "bvp_ratio": ratio(bvp.median, ours.median),
+            "bvp_success": bvp.result[2],
+            "d_theta0_bvp": abs(shape.theta0 - bvp.result[0]),
             "theta0_deg": math.degrees(shape.theta0),
             "length": shape.length,
             "d_theta0": abs(shape.theta0 - shot.theta0),
@@ -86,7 +92,11 @@ def run(repeat: int = 5, quick: bool = False, sigmas: tuple[float, ...] | None =
         })
     ours_ms = [r["collocation_ms"] for r in rows]
     base_ms = [r["baseline_ms"] for r in rows]
+    bvp_ms = [r["bvp_ms"] for r in rows]
     summary = {
+        "bvp_median_ms": median(bvp_ms),
+        "bvp_ratio_of_medians": ratio(median(bvp_ms), median(ours_ms)),
+        "max_d_theta0_bvp": max(r["d_theta0_bvp"] for r in rows),
         "n_sigma": len(rows),
         "repeat": repeat,
         "collocation_median_ms": median(ours_ms),
@@ -105,32 +115,36 @@ def report(result: dict[str, Any]) -> str:
     """The benchmark result as Markdown."""
     b, s = result["build"], result["summary"]
     rows = [[r["sigma"], f"{r['theta0_deg']:.4f}", f"{r['length']:.5f}", r["collocation_ms"],
-             r["collocation_min_ms"], r["baseline_ms"], r["ratio"], r["d_theta0"],
-             r["d_length"], r["newton_iterations"]] for r in result["rows"]]
+             r["collocation_min_ms"], r["baseline_ms"], r["ratio"], r["bvp_ms"], r["bvp_ratio"],
+             r["d_theta0"], r["d_length"], r["newton_iterations"]] for r in result["rows"]]
     table = markdown_table(
         ["Sigma", "theta0 deg", "l", "colloc ms (median)", "colloc ms (min)",
-         "shooting ms", "ratio", "abs dtheta0", "abs dl", "Newton it"], rows)
+         "shooting ms", "ratio", "solve_bvp ms", "ratio", "abs dtheta0", "abs dl",
+         "Newton it"], rows)
     overall = markdown_table(
         ["", "collocation", "shooting baseline", "ratio baseline/collocation"],
         [["median ms per shape", s["collocation_median_ms"], s["baseline_median_ms"],
           s["ratio_of_medians"]],
+         ["median ms per shape, solve_bvp baseline", s["collocation_median_ms"],
+          s["bvp_median_ms"], s["bvp_ratio_of_medians"]],
          ["total ms (all Sigma)", s["collocation_total_ms"], s["baseline_total_ms"],
           ratio(s["baseline_total_ms"], s["collocation_total_ms"])]])
     return "\n".join([
-        "## Design shapes: collocation (CasADi Newton) vs shooting (scipy DOP853 + Brent)",
+        "## Design shapes: collocation (CasADi Newton) vs scipy shooting and solve_bvp",
         "",
         environment_line(result["environment"]),
         "",
         f"One-time build of the collocation systems: {1e3 * b['build_s']:.1f} ms; "
         f"first design solve after it: {b['first_solve_ms']:.2f} ms (not in the medians).",
-        f"Collocation: median of {s['repeat']} solves per Sigma; shooting: one solve per Sigma.",
+        f"Collocation: median of {s['repeat']} solves per Sigma; baselines: one solve per Sigma.",
         "",
         table,
         "",
         overall,
         "",
         f"Agreement over {s['n_sigma']} Sigma values: max |theta0 difference| = "
-        f"{s['max_d_theta0']:.2e} rad, max |l difference| = {s['max_d_length']:.2e}.",
+        f"{s['max_d_theta0']:.2e} rad, max |l difference| = {s['max_d_length']:.2e} "
+        f"(shooting); max |theta0 difference| = {s['max_d_theta0_bvp']:.2e} rad (solve_bvp).",
     ])
 
 
