@@ -295,7 +295,9 @@ def usda_text(
     UsdError
         The validators report errors.
     """
-    return _validated_stage(design, n_gores, frames, **options).GetRootLayer().ExportToString()
+    # Keep the stage in a variable: its root layer expires with it.
+    stage = _validated_stage(design, n_gores, frames, **options)
+    return stage.GetRootLayer().ExportToString()
 
 
 def _validated_stage(design: Meridian, n_gores: int, frames: Sequence[tuple[float, Meridian]],
