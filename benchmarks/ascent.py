@@ -35,9 +35,18 @@ from envelope.design import solve_design
 
 from .baselines import ascent_continuation, design_profile
 from .common import environment, environment_line, markdown_table, median, ratio, time_call
-from .design import time_build
 
 SIGMAS = (0.4, 2.0)
+
+
+def time_build() -> dict[str, float]:
+    """Time the one-time build of the design and ascent systems, then a first ascent solve."""
+    from envelope.system import ASCENT_MESH, DESIGN_MESH, build_systems
+
+    build_systems.cache_clear()
+    build = time_call(lambda: (DESIGN_MESH.systems(), ASCENT_MESH.systems()))
+    first = time_call(lambda: solve_ascent(solve_design(1.0), 2.0))
+    return {"build_s": build.median, "first_solve_ms": first.median_ms}
 TAUS = tuple(float(t) for t in np.geomspace(1.01, 500.0, 46))
 #: Cold solves at the grid values nearest to these.
 COLD_NEAR = (1.01, 1.5, 10.0, 100.0, 500.0)
