@@ -1,0 +1,693 @@
+"""Bad input, end to end: one clear line, exit status 2, no traceback, no files (SPEC section 7).
+
+Every case goes through ``export.cli.main`` in-process (a few through a real
+``python -m export.cli`` process) and checks the whole contract: status 2,
+exactly one line on stderr that names the offending key or value and its
+allowed range, no traceback, and nothing created in the output folder. The
+numeric mission keys are taken from :data:`export.mission.MISSION_KEYS`, so a
+new key is covered without editing this file. The API-level cases check that
+solve_design, solve_ascent, size_balloon and cut_gores raise InputError (a
+ValueError) for the same kinds of values.
+
+Cases marked ``xfail(strict=True)`` are known bugs (their reason says which);
+they turn into failures once the bug is fixed, so the marker gets removed.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import io
+import json
+import math
+import multiprocessing
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from envelope.ascent import TAU_MAX, solve_ascent
+from envelope.design import SIGMA_MAX, solve_design
+from envelope.errors import InputError
+from envelope.sizing import size_balloon
+from export.cli import EXIT_INPUT, main
+from export.job import run_job
+from export.mission import MISSION_KEYS, KeySpec, load_mission, parse_mission
+from gores import cut_gores
+
+ROOT = Path(__file__).resolve().parents[1]
+LIGHT = ROOT / "examples" / "light.toml"
+
+
+# -- helpers -------------------------------------------------------------------------------------
+
+class Raw(str):
+    """TOML text written into the mission file as it is (arrays, dates, inline tables)."""
+
+
+def _toml_value(v: object) -> str:
+    if isinstance(v, Raw):
+        return str(v)
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, str):
+        return json.dumps(v)
+    raise TypeError(f"no TOML literal for {v!r}")
+
+
+def mission_text(data: dict) -> str:
+    """A mission dict as TOML text (top-level keys first, then one [table] per section)."""
+    lines = [f"{k} = {_toml_value(v)}" for k, v in data.items() if not isinstance(v, dict)]
+    for sec, table in data.items():
+        if isinstance(table, dict):
+            lines.append(f"[{sec}]")
+            lines += [f"{k} = {_toml_value(v)}" for k, v in table.items()]
+    return "\n".join(lines) + "\n"
+
+
+def base_mission() -> dict:
+    """The light example with 3 ascent steps (the jobs that do run stay quick)."""
+    data = tomllib.loads(LIGHT.read_text())
+    data["ascent"]["steps"] = 3
+    return data
+
+
+#: Keys that exclude each other: setting one removes the other from the base mission.
+EXCLUSIVE = {"gores.count": "gores.film_width", "gores.film_width": "gores.count"}
+#: A valid value for keys that have neither a default nor a value in the light example.
+GOOD_FALLBACK = {"float.specific_buoyancy": 0.1556, "gores.count": 60}
+
+
+def with_value(path: str, value: object, data: dict | None = None) -> dict:
+    """The base mission with ``path`` (dotted) set to ``value``."""
+    data = copy.deepcopy(base_mission() if data is None else data)
+    if path in EXCLUSIVE:
+        sec, _, key = EXCLUSIVE[path].partition(".")
+        data.get(sec, {}).pop(key, None)
+    sec, _, key = path.partition(".")
+    if key:
+        data.setdefault(sec, {})[key] = value
+    else:
+        data[sec] = value
+    return data
+
+
+def write_mission(folder: Path, data: dict | str, name: str = "mission.toml") -> Path:
+    path = folder / name
+    path.write_text(data if isinstance(data, str) else mission_text(data))
+    return path
+
+
+def run_cli(argv: list[str], capsys) -> tuple[int, str, str]:
+    """``main(argv)`` in-process: (exit status, stdout, stderr). argparse exits count too."""
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def assert_one_clear_line(code: int, err: str, *words: str) -> str:
+    """Exit status 2, one line on stderr containing every word, no traceback; the line."""
+    assert "Traceback" not in err, err
+    lines = err.splitlines()
+    assert len(lines) == 1, f"expected one line on stderr, got {len(lines)}:\n{err}"
+    line = lines[0]
+    assert code == EXIT_INPUT, (code, line)
+    for w in words:
+        assert w in line, f"{w!r} not in {line!r}"
+    return line
+
+
+def assert_nothing_written(out: Path) -> None:
+    assert not out.exists() or not any(out.iterdir()), sorted(p.name for p in out.iterdir())
+
+
+def design_case(tmp_path: Path, data: dict | str, capsys, *words: str) -> str:
+    """``balloon design MISSION --out DIR`` must fail cleanly and write nothing."""
+    mission = write_mission(tmp_path, data)
+    out = tmp_path / "out"
+    code, stdout, err = run_cli(["design", str(mission), "--out", str(out), "--quiet"], capsys)
+    line = assert_one_clear_line(code, err, *words)
+    assert stdout == ""
+    assert_nothing_written(out)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [mission.name]
+    return line
+
+
+# -- every numeric mission key -------------------------------------------------------------------
+
+NUMERIC_KEYS: list[KeySpec] = [k for k in MISSION_KEYS if k.type in ("number", "integer")]
+
+
+def zero_allowed(spec: KeySpec) -> bool:
+    """Whether 0 is inside the documented range (``>= 0`` or ``[0, ...``)."""
+    return spec.allowed.replace(" ", "").startswith((">=0", "[0"))
+
+
+def _bad_values(spec: KeySpec) -> list[tuple[str, object]]:
+    integer = spec.type == "integer"
+    cases: list[tuple[str, object]] = [("negative", -1 if integer else -1.5)]
+    if not zero_allowed(spec):
+        cases.append(("zero", 0 if integer else 0.0))
+    cases += [("nan", math.nan), ("+inf", math.inf), ("-inf", -math.inf),
+              ("string", "12"), ("bool", True)]
+    if integer:
+        cases.append(("fraction", 3.5))
+    return cases
+
+
+NUMERIC_CASES = [pytest.param(spec, value, id=f"{spec.path}={label}")
+                 for spec in NUMERIC_KEYS for label, value in _bad_values(spec)]
+
+
+def good_value(spec: KeySpec) -> object:
+    sec, _, key = spec.path.partition(".")
+    base = base_mission().get(sec, {})
+    if key in base:
+        return base[key]
+    return spec.default if spec.default is not None else GOOD_FALLBACK[spec.path]
+
+
+def test_numeric_keys_are_found():
+    paths = {k.path for k in NUMERIC_KEYS}
+    assert {"payload.mass", "float.altitude", "gores.count", "ascent.steps"} <= paths
+
+
+@pytest.mark.parametrize("spec", NUMERIC_KEYS, ids=lambda k: k.path)
+def test_control_a_good_value_of_each_key_loads(spec, tmp_path):
+    """The base mission with this key at a good value is valid, so each bad case below
+    fails because of the bad value alone."""
+    m = load_mission(write_mission(tmp_path, with_value(spec.path, good_value(spec))))
+    assert m.payload.mass == 100.0
+
+
+@pytest.mark.parametrize("spec", [k for k in NUMERIC_KEYS if zero_allowed(k)],
+                         ids=lambda k: k.path)
+def test_zero_is_accepted_where_the_range_includes_it(spec, tmp_path):
+    zero = 0 if spec.type == "integer" else 0.0
+    data = with_value(spec.path, zero)
+    if spec.path == "ascent.launch_altitude":
+        data["float"]["altitude"] = 30000.0
+    m = load_mission(write_mission(tmp_path, data))
+    sec, _, key = spec.path.partition(".")
+    assert getattr(getattr(m, sec), key) == 0
+
+
+@pytest.mark.parametrize("spec, value", NUMERIC_CASES)
+def test_bad_numeric_key(spec, value, tmp_path, capsys):
+    design_case(tmp_path, with_value(spec.path, value), capsys,
+                f"{spec.path} = {value!r}", "allowed")
+
+
+# -- balloon shape: Sigma and tau ----------------------------------------------------------------
+
+_ARGPARSE_NEG = pytest.mark.xfail(
+    strict=True, reason="bug: argparse takes '-inf' / '-1e-3' for an option: 'expected one "
+    "argument' plus a usage block (3 lines), value and range not named")
+_NO_RANGE = pytest.mark.xfail(
+    strict=True, reason="bug: export.cli._number says \"is not a number\" without the allowed "
+    "range")
+SIGMA_RANGE = f"allowed range [0, {SIGMA_MAX:g}]"
+TAU_RANGE = f"allowed range [1, {TAU_MAX:g}]"
+
+SHAPE_CASES = [
+    pytest.param(["--sigma", "-0.5"], "--sigma = -0.5", SIGMA_RANGE, id="sigma=-0.5"),
+    pytest.param(["--sigma=-inf"], "--sigma = -inf", SIGMA_RANGE, id="sigma=-inf"),
+    pytest.param(["--sigma=-1e-3"], "--sigma = -0.001", SIGMA_RANGE, id="sigma=-1e-3"),
+    pytest.param(["--sigma", "nan"], "--sigma = nan", SIGMA_RANGE, id="sigma=nan"),
+    pytest.param(["--sigma", "inf"], "--sigma = inf", SIGMA_RANGE, id="sigma=inf"),
+    pytest.param(["--sigma", "1e400"], "--sigma = inf", SIGMA_RANGE, id="sigma=1e400"),
+    pytest.param(["--sigma", "4.5"], "--sigma = 4.5", SIGMA_RANGE, id="sigma=4.5-too-large"),
+    pytest.param(["--sigma", "1e6"], "--sigma = 1000000.0", SIGMA_RANGE, id="sigma=1e6"),
+    pytest.param(["--sigma", "-inf"], "--sigma", SIGMA_RANGE, id="sigma=-inf-spaced",
+                 marks=_ARGPARSE_NEG),
+    pytest.param(["--sigma", "-1e-3"], "--sigma", SIGMA_RANGE, id="sigma=-1e-3-spaced",
+                 marks=_ARGPARSE_NEG),
+    pytest.param(["--sigma", "abc"], "--sigma = 'abc'", SIGMA_RANGE, id="sigma=abc",
+                 marks=_NO_RANGE),
+    pytest.param(["--sigma", ""], "--sigma = ''", SIGMA_RANGE, id="sigma=empty",
+                 marks=_NO_RANGE),
+    pytest.param(["--sigma", "0x1"], "--sigma = '0x1'", SIGMA_RANGE, id="sigma=hex",
+                 marks=_NO_RANGE),
+    pytest.param(["--sigma", "0.5", "--tau", "0.5"], "--tau = 0.5", TAU_RANGE, id="tau=0.5"),
+    pytest.param(["--sigma", "0.5", "--tau", "0"], "--tau = 0.0", TAU_RANGE, id="tau=0"),
+    pytest.param(["--sigma", "0.5", "--tau", "-2"], "--tau = -2.0", TAU_RANGE, id="tau=-2"),
+    pytest.param(["--sigma", "0.5", "--tau", "nan"], "--tau = nan", TAU_RANGE, id="tau=nan"),
+    pytest.param(["--sigma", "0.5", "--tau", "inf"], "--tau = inf", TAU_RANGE, id="tau=inf"),
+    pytest.param(["--sigma", "0.5", "--tau=-inf"], "--tau = -inf", TAU_RANGE, id="tau=-inf"),
+    pytest.param(["--sigma", "0.5", "--tau", "1e5"], "--tau = 100000.0", TAU_RANGE,
+                 id="tau=1e5-too-large"),
+    pytest.param(["--sigma", "0.5", "--tau", "2", "nan"], "--tau = nan", TAU_RANGE,
+                 id="tau=good-then-nan"),
+    pytest.param(["--sigma", "0.5", "--tau", "two"], "--tau = 'two'", TAU_RANGE, id="tau=two",
+                 marks=_NO_RANGE),
+]
+
+
+@pytest.mark.parametrize("args, value, allowed", SHAPE_CASES)
+def test_bad_shape_argument(args, value, allowed, tmp_path, capsys):
+    png = tmp_path / "shape.png"
+    code, out, err = run_cli(["shape", *args, "--json", "--plot", str(png)], capsys)
+    assert_one_clear_line(code, err, value, allowed)
+    assert out == ""
+    assert not png.exists() and not any(tmp_path.iterdir())
+
+
+# -- altitudes, gores, fittings, film ------------------------------------------------------------
+
+MISSION_CASES = [
+    pytest.param("float.altitude", 90000.0, ["float.altitude = 90000.0", "allowed range",
+                                             "86000"], id="float-above-atmosphere"),
+    pytest.param("float.altitude", -5.0, ["float.altitude = -5.0", "allowed range"],
+                 id="float-below-sea-level"),
+    pytest.param("ascent.launch_altitude", 31000.0,
+                 ["ascent.launch_altitude = 31000.0", "allowed range", "float.altitude"],
+                 id="launch-above-float"),
+    pytest.param("ascent.launch_altitude", 30000.0,
+                 ["ascent.launch_altitude = 30000.0", "allowed range", "float.altitude"],
+                 id="launch-at-float"),
+    pytest.param("ascent.launch_altitude", 90000.0,
+                 ["ascent.launch_altitude = 90000.0", "allowed range"],
+                 id="launch-above-atmosphere"),
+    pytest.param("ascent.steps", 1, ["ascent.steps = 1", "allowed range [2, 10000]"],
+                 id="one-ascent-step"),
+    pytest.param("ascent.steps", 10001, ["ascent.steps = 10001", "allowed range [2, 10000]"],
+                 id="too-many-ascent-steps"),
+    pytest.param("gores.count", 2, ["gores.count = 2", "allowed range [3, inf]"],
+                 id="two-gores"),
+    pytest.param("gores.film_width", 0.02,
+                 ["gores.film_width = 0.02", "allowed range", "seam_allowance"],
+                 id="film-width-equal-to-two-allowances"),
+    pytest.param("gores.film_width", 0.015,
+                 ["gores.film_width = 0.015", "allowed range", "seam_allowance"],
+                 id="film-narrower-than-two-allowances"),
+    pytest.param("float.superheat", 150.0, ["float.superheat = 150.0", "allowed range [0, 100]"],
+                 id="superheat-too-large"),
+    pytest.param("float.specific_buoyancy", 13.0,
+                 ["float.specific_buoyancy = 13.0", "allowed range"],
+                 id="buoyancy-above-sea-level-air"),
+    pytest.param("float.gas", "argon", ["float.gas = 'argon'", "allowed", "helium"],
+                 id="unknown-gas"),
+    pytest.param("float.gas", 4, ["float.gas = 4", "allowed", "helium"], id="gas-not-a-string"),
+    pytest.param("gores.width", "diagonal", ["gores.width = 'diagonal'", "allowed", "chord"],
+                 id="unknown-width-mode"),
+    pytest.param("name", "", ["name = ''", "allowed"], id="empty-name"),
+    pytest.param("name", 5, ["name = 5", "allowed"], id="name-not-a-string"),
+    pytest.param("payload.mass", Raw("[100.0]"), ["payload.mass = [100.0]", "allowed"],
+                 id="mass-array"),
+    pytest.param("payload.mass", Raw("{ value = 100.0 }"), ["payload.mass", "allowed"],
+                 id="mass-inline-table"),
+    pytest.param("payload.mass", Raw("1979-05-27"), ["payload.mass", "allowed"],
+                 id="mass-date"),
+    pytest.param("payload", 5, ["payload = 5", "table"], id="section-not-a-table"),
+    pytest.param("colour", "red", ["colour", "not a mission key", "allowed"],
+                 id="unknown-top-level-key"),
+    pytest.param("tether", {"length": 10.0}, ["tether", "not a mission key", "allowed"],
+                 id="unknown-section"),
+    pytest.param("payload.weight", 100.0, ["payload.weight", "not a mission key", "allowed"],
+                 id="unknown-nested-key"),
+    pytest.param("gores.extra", Raw("{ a = 1 }"), ["gores.extra", "not a mission key",
+                                                   "allowed"], id="unknown-nested-table"),
+    pytest.param("float.Altitude", 30000.0, ["float.Altitude", "not a mission key"],
+                 id="key-with-wrong-case"),
+]
+
+
+@pytest.mark.parametrize("path, value, words", MISSION_CASES)
+def test_bad_mission_value(path, value, words, tmp_path, capsys):
+    design_case(tmp_path, with_value(path, value), capsys, *words)
+
+
+def test_missing_required_key(tmp_path, capsys):
+    data = base_mission()
+    del data["payload"]["mass"]
+    design_case(tmp_path, data, capsys, "payload.mass", "missing", "required", "> 0")
+
+
+def test_count_and_film_width_both_given(tmp_path, capsys):
+    data = base_mission()
+    data["gores"]["count"] = 60
+    design_case(tmp_path, data, capsys, "gores.count", "gores.film_width", "exactly one")
+
+
+BROKEN_TOML = [
+    pytest.param("[payload]\nmass = \n", id="missing-value"),
+    pytest.param("[payload\nmass = 1.0\n", id="unclosed-table-header"),
+    pytest.param('name = "light\n', id="unterminated-string"),
+    pytest.param("[payload]\nmass = 1.0\nmass = 2.0\n", id="duplicate-key"),
+    pytest.param("[payload]\nmass = 1.0\n[payload]\n", id="duplicate-table"),
+    pytest.param("mass: 100\n", id="yaml-not-toml"),
+]
+
+
+@pytest.mark.parametrize("text", BROKEN_TOML)
+def test_broken_toml(text, tmp_path, capsys):
+    design_case(tmp_path, text, capsys, "mission.toml", "not valid TOML", "line")
+
+
+def test_mission_not_utf8(tmp_path, capsys):
+    mission = tmp_path / "mission.toml"
+    mission.write_bytes(b'name = "caf\xe9"\n')
+    out = tmp_path / "out"
+    code, _, err = run_cli(["design", str(mission), "--out", str(out)], capsys)
+    assert_one_clear_line(code, err, "mission.toml", "UTF-8")
+    assert_nothing_written(out)
+
+
+def test_empty_mission_file(tmp_path, capsys):
+    design_case(tmp_path, "", capsys, "payload.mass", "missing", "required")
+
+
+def test_missing_mission_file(tmp_path, capsys):
+    out = tmp_path / "out"
+    code, _, err = run_cli(["design", str(tmp_path / "nope.toml"), "--out", str(out)], capsys)
+    assert_one_clear_line(code, err, "nope.toml", "does not exist")
+    assert not any(tmp_path.iterdir())
+
+
+def test_mission_path_is_a_folder(tmp_path, capsys):
+    (tmp_path / "m.toml").mkdir()
+    out = tmp_path / "out"
+    code, _, err = run_cli(["design", str(tmp_path / "m.toml"), "--out", str(out)], capsys)
+    assert_one_clear_line(code, err, "m.toml", "cannot be read")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.toml"]
+
+
+# -- errors that only the job can find ---------------------------------------------------------
+
+def _job_error(argv: list[str]) -> tuple[int, str]:
+    """Run ``main`` with stderr captured by hand (for module-scoped fixtures)."""
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = main(argv)
+    return code, err.getvalue()
+
+
+def test_apex_fitting_wider_than_the_balloon(tmp_path, capsys):
+    """The mission range (>= 0) cannot know the balloon's radius: cut_gores finds it."""
+    data = with_value("gores.apex_fitting_radius", 500.0)
+    parse_mission(data)  # accepted by the mission file: the job must catch it
+    line = design_case(tmp_path, data, capsys, "apex_fitting_radius = 500.0", "allowed range")
+    assert "[0, " in line and ") m" in line  # [0, r_max) m
+
+
+def test_base_fitting_wider_than_the_balloon_via_run_job(tmp_path):
+    mission = parse_mission(with_value("gores.base_fitting_radius", 500.0))
+    out = tmp_path / "out"
+    with pytest.raises(InputError, match=r"base_fitting_radius = 500\.0 .*allowed range \[0, "):
+        run_job(mission, out)
+    assert_nothing_written(out)
+
+
+@pytest.fixture(scope="module")
+def film_too_narrow_for_any_count(tmp_path_factory):
+    """A 20.1 mm roll with 10 mm allowances: 0.1 mm of room, 843100 gores would be needed."""
+    tmp = tmp_path_factory.mktemp("narrow")
+    mission = write_mission(tmp, with_value("gores.film_width", 0.0201))
+    out = tmp / "out"
+    code, err = _job_error(["design", str(mission), "--out", str(out), "--quiet"])
+    return code, err, out
+
+
+def test_film_roll_too_narrow_for_any_gore_count(film_too_narrow_for_any_count):
+    code, err, out = film_too_narrow_for_any_count
+    assert_one_clear_line(code, err, "allowed range [3, 65536]")
+    assert_nothing_written(out)
+
+
+@pytest.mark.xfail(strict=True, reason="bug: the message names n_gores = 843100 (from the mesh "
+                   "exporter), not the mission key gores.film_width the user gave")
+def test_film_roll_too_narrow_names_the_mission_key(film_too_narrow_for_any_count):
+    code, err, _ = film_too_narrow_for_any_count
+    assert_one_clear_line(code, err, "gores.film_width = 0.0201")
+
+
+# -- balloon shape --plot into a place that cannot hold a file ---------------------------------
+
+_PLOT_BUG = pytest.mark.xfail(strict=True, reason="bug: an unwritable --plot path is not "
+                              "checked: exit 1 and the message names the temporary file "
+                              "('.p.png.XXXX.tmp'), not the --plot path the user gave")
+
+
+@pytest.mark.parametrize("where", [
+    pytest.param(lambda t: t / "missing" / "p.png", id="missing-folder", marks=_PLOT_BUG),
+    pytest.param(lambda t: t / "file.txt" / "p.png", id="under-a-file", marks=_PLOT_BUG),
+])
+def test_plot_path_that_cannot_be_written(where, tmp_path, capsys):
+    (tmp_path / "file.txt").write_text("x")
+    png = where(tmp_path)
+    code, out, err = run_cli(["shape", "--sigma", "0.5", "--plot", str(png)], capsys)
+    assert_one_clear_line(code, err, "--plot", f"{str(png)!r}")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]
+
+
+# -- output folder -------------------------------------------------------------------------------
+
+def test_output_under_a_regular_file(tmp_path, capsys):
+    blocker = tmp_path / "file.txt"
+    blocker.write_text("not a folder\n")
+    out = blocker / "sub"
+    code, _, err = run_cli(["design", str(LIGHT), "--out", str(out)], capsys)
+    assert_one_clear_line(code, err, "output folder", str(out), "file.txt")
+    assert blocker.read_text() == "not a folder\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]
+
+
+def test_output_is_an_existing_file(tmp_path, capsys):
+    out = tmp_path / "out"
+    out.write_bytes(b"keep me")
+    code, _, err = run_cli(["design", str(LIGHT), "--out", str(out)], capsys)
+    assert_one_clear_line(code, err, "output folder", str(out), "not a folder")
+    assert out.read_bytes() == b"keep me"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_output_folder_not_writable(tmp_path, capsys):
+    out = tmp_path / "locked"
+    out.mkdir()
+    out.chmod(0o500)
+    try:
+        if os.access(out, os.W_OK):
+            pytest.skip("running as root: a 0o500 folder is writable, permissions not enforced "
+                        "(test_output_under_a_regular_file covers the unwritable case)")
+        code, _, err = run_cli(["design", str(LIGHT), "--out", str(out)], capsys)
+        assert_one_clear_line(code, err, "output folder", str(out), "not writable")
+        assert not any(out.iterdir())
+    finally:
+        out.chmod(0o700)
+
+
+# -- a real process: no traceback reaches the terminal ---------------------------------------
+
+def _process(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "export.cli", *args], cwd=cwd,
+                          capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize("args_of, words", [
+    pytest.param(lambda t: ["design", str(write_mission(t, with_value("payload.mass", math.nan))),
+                            "--out", str(t / "out")],
+                 ["payload.mass = nan", "allowed range (0, inf) kg"], id="design-mass-nan"),
+    pytest.param(lambda t: ["design", str(write_mission(t, "[payload\n")), "--out",
+                            str(t / "out")], ["not valid TOML"], id="design-broken-toml"),
+    pytest.param(lambda t: ["shape", "--sigma", "0.5", "--tau", "0.9", "--plot",
+                            str(t / "p.png")], ["--tau = 0.9", TAU_RANGE], id="shape-tau-0.9"),
+])
+def test_real_process_prints_one_line_and_no_traceback(args_of, words, tmp_path):
+    args = args_of(tmp_path)
+    before = sorted(p.name for p in tmp_path.iterdir())
+    proc = _process(args, tmp_path)
+    assert_one_clear_line(proc.returncode, proc.stderr, *words)
+    assert proc.stdout == ""
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+# -- the API raises InputError (a ValueError) for the same kinds of values --------------------
+
+BAD_REALS = [pytest.param(v, id=i) for v, i in [
+    (-1.0, "negative"), (math.nan, "nan"), (math.inf, "+inf"), (-math.inf, "-inf"),
+    ("1.0", "string"), (True, "bool"), (None, "None")]]
+
+
+@pytest.mark.parametrize("sigma", BAD_REALS + [pytest.param(4.5, id="too-large"),
+                                               pytest.param(-1e-12, id="tiny-negative")])
+def test_solve_design_rejects(sigma):
+    with pytest.raises(InputError, match=r"^sigma = .*allowed range \[0, 4\]") as info:
+        solve_design(sigma)
+    assert isinstance(info.value, ValueError)
+
+
+@pytest.fixture(scope="module")
+def design():
+    return solve_design(0.5)
+
+
+@pytest.mark.parametrize("tau", BAD_REALS + [pytest.param(0.0, id="zero"),
+                                             pytest.param(0.999, id="below-1"),
+                                             pytest.param(1.0001e4, id="too-large")])
+def test_solve_ascent_rejects(design, tau):
+    with pytest.raises(InputError, match=r"^tau = .*allowed range \[1, 10000\]"):
+        solve_ascent(design, tau)
+
+
+def test_solve_ascent_needs_a_design_shape():
+    with pytest.raises(InputError, match="DesignShape"):
+        solve_ascent({"sigma": 0.5}, 2.0)
+
+
+SIZE_OK = {"payload_mass": 100.0, "areal_density": 0.016, "float_altitude": 30000.0}
+SIZE_CASES = [
+    pytest.param(name, v, "allowed range", id=f"{name}={i}")
+    for name in ("payload_mass", "areal_density", "float_altitude", "specific_buoyancy",
+                 "superheat")
+    for v, i in [(-1.0, "negative"), (math.nan, "nan"), (math.inf, "+inf"),
+                 (-math.inf, "-inf"), ("1.0", "string"), (True, "bool")]
+] + [
+    pytest.param(name, 0.0, "allowed range", id=f"{name}=zero")
+    for name in ("payload_mass", "areal_density", "float_altitude", "specific_buoyancy")
+] + [
+    pytest.param("float_altitude", 90000.0, "allowed range (0, 86000] m", id="altitude=90000"),
+    pytest.param("float_altitude", -5.0, "allowed range (0, 86000] m", id="altitude=-5"),
+    pytest.param("superheat", 150.0, "allowed range [0, 100] K", id="superheat=150"),
+    pytest.param("gas", "argon", "allowed", id="gas=argon"),
+    pytest.param("areal_density", 50.0, "allowed [0, 4]", id="film-too-heavy-sigma>4"),
+]
+
+
+@pytest.mark.parametrize("name, value, words", SIZE_CASES)
+def test_size_balloon_rejects(name, value, words):
+    kwargs = {**SIZE_OK, name: value}
+    with pytest.raises(InputError) as info:
+        size_balloon(kwargs.pop("payload_mass"), kwargs.pop("areal_density"), **kwargs)
+    assert words in str(info.value)
+
+
+_SUPERHEAT_UNCHECKED = pytest.mark.xfail(
+    strict=True, reason="bug: size_balloon checks superheat only when it computes b_d from the "
+    "atmosphere; with specific_buoyancy given, NaN/-1 pass and 'x' raises a bare ValueError")
+
+
+@pytest.mark.parametrize("value", [
+    pytest.param(math.nan, id="nan", marks=_SUPERHEAT_UNCHECKED),
+    pytest.param(-1.0, id="negative", marks=_SUPERHEAT_UNCHECKED),
+    pytest.param("x", id="string", marks=_SUPERHEAT_UNCHECKED),
+])
+def test_size_balloon_checks_superheat_with_specific_buoyancy(value):
+    with pytest.raises(InputError, match="superheat"):
+        size_balloon(100.0, 0.016, float_altitude=30000.0, specific_buoyancy=0.1556,
+                     superheat=value)
+
+
+@pytest.mark.xfail(strict=True, reason="bug: size_balloon accepts any b_d > 0; the mission "
+                   "file allows (0, g*rho_air(0) ~ 12.01] N/m^3")
+def test_size_balloon_rejects_impossible_specific_buoyancy():
+    with pytest.raises(InputError, match="specific buoyancy"):
+        size_balloon(100.0, 0.016, specific_buoyancy=100.0)
+
+
+@pytest.fixture(scope="module")
+def meridian():
+    balloon = size_balloon(100.0, 0.016, float_altitude=30000.0)
+    return balloon.meridian(stations=401)
+
+
+CUT_CASES = [
+    pytest.param({"count": 2}, "count = 2 is out of range; allowed range [3, inf]", id="count=2"),
+    pytest.param({"count": 0}, "allowed range [3, inf]", id="count=0"),
+    pytest.param({"count": -3}, "allowed range [3, inf]", id="count=-3"),
+    pytest.param({"count": 3.5}, "allowed range [3, inf]", id="count=3.5"),
+    pytest.param({"count": math.nan}, "allowed range [3, inf]", id="count=nan"),
+    pytest.param({"count": math.inf}, "allowed range [3, inf]", id="count=inf"),
+    pytest.param({"count": "60"}, "allowed range [3, inf]", id="count=string"),
+    pytest.param({"count": True}, "allowed range [3, inf]", id="count=bool"),
+    pytest.param({"film_width": 0.0}, "film_width = 0.0 is out of range", id="film=0"),
+    pytest.param({"film_width": -1.0}, "film_width = -1.0", id="film=negative"),
+    pytest.param({"film_width": math.nan}, "film_width = nan", id="film=nan"),
+    pytest.param({"film_width": math.inf}, "film_width = inf", id="film=inf"),
+    pytest.param({"film_width": "1.6"}, "film_width = '1.6'", id="film=string"),
+    pytest.param({"film_width": 0.02, "seam_allowance": 0.01},
+                 "allowed range (2*seam_allowance, inf) = (0.02, inf) m",
+                 id="film-no-room-for-allowances"),
+]
+for _name in ("seam_allowance", "base_fitting_radius", "apex_fitting_radius", "station_spacing",
+              "areal_density"):
+    CUT_CASES += [pytest.param({"count": 60, _name: v}, f"{_name} = {r}", id=f"{_name}={i}")
+                  for v, r, i in [(-1.0, "-1.0", "negative"), (math.nan, "nan", "nan"),
+                                  (math.inf, "inf", "+inf"), ("x", "'x'", "string"),
+                                  (True, "True", "bool")]]
+CUT_CASES += [
+    pytest.param({"count": 60, "station_spacing": 0.0}, "station_spacing = 0.0",
+                 id="station_spacing=0"),
+    pytest.param({"count": 60, "apex_fitting_radius": 500.0},
+                 "apex_fitting_radius = 500.0 is out of range; allowed range [0, ",
+                 id="apex-fitting-500m"),
+    pytest.param({"count": 60, "base_fitting_radius": 500.0},
+                 "base_fitting_radius = 500.0 is out of range; allowed range [0, ",
+                 id="base-fitting-500m"),
+    pytest.param({"count": 60, "width": "diagonal"}, "allowed values", id="width=diagonal"),
+    pytest.param({"count": 60, "outline_points": 3}, "outline_points = 3", id="outline=3"),
+    pytest.param({"count": 60, "film_width": 1.6}, "exactly one", id="count-and-film"),
+    pytest.param({}, "exactly one", id="neither-count-nor-film"),
+]
+
+
+@pytest.mark.parametrize("kwargs, words", CUT_CASES)
+def test_cut_gores_rejects(meridian, kwargs, words):
+    with pytest.raises(InputError) as info:
+        cut_gores(meridian, **kwargs)
+    assert words in str(info.value)
+
+
+def test_cut_gores_fitting_at_exactly_r_max_is_rejected(meridian):
+    from scipy.interpolate import CubicSpline
+
+    s = meridian.s
+    spline = CubicSpline(s, meridian.r)
+    r_max = float(max(spline(s).max(), *spline(spline.derivative().roots(extrapolate=False))))
+    with pytest.raises(InputError, match=r"apex_fitting_radius = .*allowed range \[0, "):
+        cut_gores(meridian, count=60, apex_fitting_radius=r_max)
+
+
+def test_cut_gores_rejects_a_non_meridian():
+    with pytest.raises(InputError, match="not a Meridian"):
+        cut_gores([0.0, 1.0], count=60)
+
+
+def _cut_huge(queue) -> None:
+    balloon = size_balloon(1e300, 0.016, float_altitude=30000.0)
+    try:
+        cut_gores(balloon.meridian(stations=201), film_width=1.6)
+        queue.put("returned a pattern")
+    except InputError as exc:
+        queue.put(f"InputError: {exc}")
+    except Exception as exc:  # report whatever escaped
+        queue.put(f"{type(exc).__name__}: {exc}")
+
+
+@pytest.mark.xfail(strict=True, reason="bug: gores.pattern._choose_count loops (practically "
+                   "forever) when N is beyond float resolution: payload.mass = 1e300 hangs "
+                   "`balloon design`; the count should be capped (mesh allows 65536) first")
+def test_cut_gores_on_a_huge_balloon_fails_fast():
+    ctx = multiprocessing.get_context("fork")
+    queue = ctx.Queue()
+    child = ctx.Process(target=_cut_huge, args=(queue,))
+    child.start()
+    child.join(5.0)
+    if child.is_alive():
+        child.kill()
+        child.join()
+        pytest.fail("cut_gores(film_width=1.6) on a 1e300 kg balloon still running after 5 s")
+    assert queue.get(timeout=1.0).startswith("InputError:")
