@@ -1,0 +1,335 @@
+"""Faults: a write that fails half-way, and solves that cannot converge.
+
+(a) The job writes every file to a temporary file first and renames them only
+when all are written (export.atomic.write_files). A disk that fills up on the
+Nth temporary file must leave the previous products byte-identical and no
+temporary file behind. (b) A Newton solve capped below what it needs (or told
+it failed) must raise ConvergenceError with its diagnostics, never return a
+shape, and the CLI must say so with exit status 3, no traceback, no files.
+
+Tests marked ``xfail(strict=True)`` are known bugs (the reason says which).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import errno
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import envelope.ascent
+import envelope.design
+import envelope.system
+import export.atomic
+from envelope.ascent import solve_ascent
+from envelope.design import solve_design
+from envelope.errors import ConvergenceError
+from export.atomic import write_files
+from export.cli import EXIT_CONVERGENCE, EXIT_FAILURE, main
+from export.job import run_job
+from export.mission import load_mission
+
+ROOT = Path(__file__).resolve().parents[1]
+LIGHT = ROOT / "examples" / "light.toml"
+TMP_GLOB = ".*.tmp"
+
+
+def _light(steps: int = 3, mass: float | None = None):
+    m = load_mission(LIGHT)
+    m = dataclasses.replace(m, ascent=dataclasses.replace(m.ascent, steps=steps))
+    if mass is not None:
+        m = dataclasses.replace(m, payload=dataclasses.replace(m.payload, mass=mass))
+    return m
+
+
+def _snapshot(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def _mission_file(folder: Path, mass: float) -> Path:
+    """The light example with another payload mass and 3 ascent steps, as a file."""
+    text = LIGHT.read_text()
+    text = text.replace("mass = 100.0 ", f"mass = {mass!r} ").replace("steps = 16 ", "steps = 3 ")
+    path = folder / "other.toml"
+    path.write_text(text)
+    assert load_mission(path).payload.mass == mass
+    return path
+
+
+# -- (a) a write that fails half-way -----------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def first_run(tmp_path_factory):
+    """The products of a first, successful job: (folder, bytes of every file)."""
+    folder = tmp_path_factory.mktemp("first") / "out"
+    result = run_job(_light(), folder)
+    snap = _snapshot(folder)
+    assert sorted(snap) == sorted(p.name for p in result.files) and len(snap) >= 10
+    return folder, snap
+
+
+@pytest.fixture
+def out_dir(first_run, tmp_path):
+    """A fresh copy of the first run's folder for one test to damage."""
+    folder, snap = first_run
+    out = tmp_path / "out"
+    shutil.copytree(folder, out)
+    assert _snapshot(out) == snap
+    return out
+
+
+class FailOnCall:
+    """Wraps a function; the ``n``-th call raises OSError(code) instead."""
+
+    def __init__(self, fn, n: int, code: int) -> None:
+        self.fn, self.n, self.code = fn, n, code
+        self.calls: list[tuple] = []
+
+    def __call__(self, *args, **kwargs):
+        self.calls.append(args)
+        if len(self.calls) == self.n:
+            raise OSError(self.code, os.strerror(self.code))
+        return self.fn(*args, **kwargs)
+
+
+def _assert_untouched(out: Path, snap: dict[str, bytes]) -> None:
+    assert not list(out.glob(TMP_GLOB)), sorted(p.name for p in out.glob(TMP_GLOB))
+    now = _snapshot(out)
+    assert sorted(now) == sorted(snap)
+    changed = [name for name in snap if now[name] != snap[name]]
+    assert not changed, f"files changed by a failed job: {changed}"
+
+
+def test_disk_full_on_the_fifth_file_leaves_the_folder_as_it_was(out_dir, first_run,
+                                                                 monkeypatch):
+    _, snap = first_run
+    stage = FailOnCall(export.atomic._stage, 5, errno.ENOSPC)
+    monkeypatch.setattr(export.atomic, "_stage", stage)
+    with pytest.raises(OSError) as info:
+        run_job(_light(mass=120.0), out_dir)
+    assert info.value.errno == errno.ENOSPC
+    assert len(stage.calls) == 5
+    # The four files staged before the failure had new content: had any of them been
+    # renamed into place, the comparison below would see it.
+    for path, data in stage.calls[:4]:
+        assert data != snap[path.name], path.name
+    _assert_untouched(out_dir, snap)
+
+
+def test_fsync_failure_leaves_the_folder_as_it_was(out_dir, first_run, monkeypatch):
+    _, snap = first_run
+    fsync = FailOnCall(os.fsync, 7, errno.EIO)
+    monkeypatch.setattr(os, "fsync", fsync)
+    with pytest.raises(OSError) as info:
+        run_job(_light(mass=120.0), out_dir)
+    assert info.value.errno == errno.EIO and len(fsync.calls) == 7
+    _assert_untouched(out_dir, snap)
+
+
+def test_failed_write_into_a_new_folder_leaves_it_empty(tmp_path, monkeypatch):
+    out = tmp_path / "new" / "out"
+    monkeypatch.setattr(export.atomic, "_stage",
+                        FailOnCall(export.atomic._stage, 2, errno.ENOSPC))
+    with pytest.raises(OSError):
+        run_job(_light(), out)
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_cli_reports_a_failed_write_in_one_line(out_dir, first_run, tmp_path, monkeypatch,
+                                                capsys):
+    _, snap = first_run
+    mission = _mission_file(tmp_path, 120.0)
+    monkeypatch.setattr(export.atomic, "_stage",
+                        FailOnCall(export.atomic._stage, 5, errno.ENOSPC))
+    code = main(["design", str(mission), "--out", str(out_dir), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == EXIT_FAILURE
+    lines = err.splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert "No space left on device" in lines[0] or "ENOSPC" in lines[0], lines[0]
+    _assert_untouched(out_dir, snap)
+
+
+@pytest.mark.xfail(strict=True, reason="bug: export.atomic.write_files does not clean up when a "
+                   "rename (os.replace) fails: every later temporary file stays in the folder")
+def test_failed_rename_leaves_no_temporary_file(tmp_path, monkeypatch):
+    (tmp_path / "b.txt").write_bytes(b"old b")
+    products = {"a.txt": b"new a", "b.txt": b"new b", "c.txt": b"new c", "d.txt": b"new d"}
+    monkeypatch.setattr(os, "replace", FailOnCall(os.replace, 2, errno.EIO))
+    with pytest.raises(OSError):
+        write_files(tmp_path, products)
+    assert not list(tmp_path.glob(TMP_GLOB)), sorted(p.name for p in tmp_path.glob(TMP_GLOB))
+
+
+# -- (b) solves that cannot converge -------------------------------------------------------------
+
+@pytest.fixture
+def newton_capped(monkeypatch):
+    """Newton on the design system limited to 1 iteration (it needs 5), systems rebuilt.
+
+    The compiled systems are cached per mesh: clear the cache so they are rebuilt with
+    the cap, and clear it again afterwards so later tests rebuild them uncapped.
+    """
+    monkeypatch.setattr(envelope.system, "NEWTON_MAX_ITER", 1)
+    envelope.system.build_systems.cache_clear()
+    try:
+        yield
+    finally:
+        monkeypatch.undo()
+        envelope.system.build_systems.cache_clear()
+
+
+@pytest.fixture
+def ascent_fails(monkeypatch):
+    """Every Newton solve of the ascent continuation reports failure (design solves work)."""
+    real = envelope.ascent.solve
+
+    def failing(fn, residual, guess, params, tol=1e-9):
+        sol, ok, iters, res = real(fn, residual, guess, params, tol)
+        return sol, ok and fn.name() == "design", iters, res
+
+    monkeypatch.setattr(envelope.ascent, "solve", failing)
+
+
+def test_capped_newton_raises_convergence_error_with_diagnostics(newton_capped):
+    with pytest.raises(ConvergenceError, match="did not converge") as info:
+        solve_design(0.5)
+    diag = info.value.diagnostics
+    assert diag["iterations"] == 1
+    assert isinstance(diag["residual"], float) and diag["residual"] > 1e-9
+    assert "continuation_steps" in diag
+
+
+def test_cache_is_restored_after_the_capped_solve():
+    """Runs after the capped tests: the rebuilt systems converge again."""
+    shape = solve_design(0.5)
+    assert shape.diagnostics.iterations >= 2 and shape.diagnostics.residual < 1e-9
+
+
+@pytest.mark.parametrize("cap", [1, 2, 3, 4, 5, 6])
+def test_design_never_returns_an_unconverged_shape(cap, monkeypatch):
+    """Whatever the cap, either a ConvergenceError or a shape that meets the tolerance."""
+    monkeypatch.setattr(envelope.system, "NEWTON_MAX_ITER", cap)
+    envelope.system.build_systems.cache_clear()
+    try:
+        try:
+            shape = solve_design(0.5)
+        except ConvergenceError as exc:
+            assert exc.diagnostics["iterations"] <= cap
+        else:
+            assert shape.diagnostics.iterations <= cap
+            assert shape.diagnostics.residual < 1e-9
+            assert abs(shape.force_balance_error) < 1e-8
+    finally:
+        monkeypatch.undo()
+        envelope.system.build_systems.cache_clear()
+
+
+def test_failed_continuation_raises_convergence_error(ascent_fails):
+    design = solve_design(0.5)
+    with pytest.raises(ConvergenceError, match=r"tau = 2 did not converge") as info:
+        solve_ascent(design, 2.0)
+    diag = info.value.diagnostics
+    assert diag["continuation_steps"] > 0 and diag["reached_tau"] == 1.0
+    assert "step" in diag
+
+
+def test_failed_design_solve_of_the_walker_start_raises(monkeypatch):
+    """The design re-solved on the ascent mesh is checked too."""
+    real = envelope.ascent.solve
+
+    def failing(fn, residual, guess, params, tol=1e-9):
+        sol, _, iters, res = real(fn, residual, guess, params, tol)
+        return sol, False, iters, res
+
+    design = solve_design(0.5)
+    monkeypatch.setattr(envelope.ascent, "solve", failing)
+    with pytest.raises(ConvergenceError, match="ascent mesh") as info:
+        solve_ascent(design, 2.0)
+    assert {"iterations", "residual"} <= info.value.diagnostics.keys()
+
+
+def _assert_convergence_line(code: int, err: str, *words: str) -> str:
+    assert "Traceback" not in err, err
+    lines = err.splitlines()
+    assert len(lines) == 1, err
+    assert code == EXIT_CONVERGENCE, (code, err)
+    assert lines[0].startswith("balloon: solver did not converge: ")
+    for w in words:
+        assert w in lines[0], (w, lines[0])
+    return lines[0]
+
+
+def test_cli_shape_reports_convergence_failure(newton_capped, capfd):
+    # capfd, not capsys: anything CasADi prints from C++ would show up too.
+    code = main(["shape", "--sigma", "0.5"])
+    out, err = capfd.readouterr()
+    _assert_convergence_line(code, err, "sigma = 0.5", "iterations = 1", "residual = ")
+    assert out == ""
+
+
+def test_cli_shape_reports_failed_ascent(ascent_fails, tmp_path, capfd):
+    png = tmp_path / "p.png"
+    code = main(["shape", "--sigma", "0.5", "--tau", "2", "--json", "--plot", str(png)])
+    out, err = capfd.readouterr()
+    _assert_convergence_line(code, err, "tau = 2", "continuation_steps = ")
+    assert out == "" and not png.exists()
+
+
+def test_cli_design_reports_convergence_failure_and_writes_nothing(newton_capped, tmp_path,
+                                                                   capfd):
+    out = tmp_path / "out"
+    code = main(["design", str(LIGHT), "--out", str(out)])
+    stdout, err = capfd.readouterr()
+    _assert_convergence_line(code, err, "design shape", "iterations = 1")
+    assert stdout == "" and not out.exists()
+
+
+def test_cli_design_reports_failed_ascent_and_keeps_old_files(ascent_fails, out_dir, first_run,
+                                                              capfd):
+    _, snap = first_run
+    code = main(["design", str(LIGHT), "--out", str(out_dir), "--quiet"])
+    _, err = capfd.readouterr()
+    _assert_convergence_line(code, err, "ascent shape", "continuation stalled")
+    _assert_untouched(out_dir, snap)
+
+
+def test_real_process_reports_convergence_failure_without_traceback(tmp_path):
+    script = ("import sys, envelope.system as s; s.NEWTON_MAX_ITER = 1; "
+              "from export.cli import main; sys.exit(main(sys.argv[1:]))")
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-c", script, "design", "--out", str(out)],
+                          capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    _assert_convergence_line(proc.returncode, proc.stderr, "did not converge", "iterations = 1")
+    assert proc.stdout == "" and not out.exists()
+
+
+# -- the reader of our output goes away (`balloon shape ... | head -1`) --------------------------
+
+@pytest.mark.parametrize("unbuffered", [
+    pytest.param("1", id="unbuffered-write-inside-main", marks=pytest.mark.xfail(
+        strict=True, reason="bug (ad24245): `except OSError` in export.cli.main comes before "
+        "`except BrokenPipeError` (a subclass), so a closed pipe is reported as 'could not "
+        "write: Broken pipe', exit 1; the BrokenPipeError branch is unreachable")),
+    pytest.param("", id="buffered-write-at-exit", marks=pytest.mark.xfail(
+        strict=True, reason="bug: with buffered stdout the JSON is written when the interpreter "
+        "exits, after main returned: 'Exception ignored ... BrokenPipeError', exit 120; main "
+        "should flush stdout inside its try")),
+])
+def test_closed_stdout_pipe_is_not_an_error(unbuffered, tmp_path):
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}
+    if unbuffered:
+        env["PYTHONUNBUFFERED"] = unbuffered
+    proc = subprocess.Popen([sys.executable, "-m", "export.cli", "shape", "--sigma", "0.5",
+                             "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            cwd=tmp_path, env=env)
+    proc.stdout.close()  # before the process has written anything
+    err = proc.stderr.read().decode()
+    code = proc.wait(timeout=120)
+    proc.stderr.close()
+    assert (code, err) == (0, "")
