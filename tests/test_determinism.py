@@ -1,0 +1,119 @@
+"""The same mission gives the same bytes: every file the job writes, run after run.
+
+Two in-process runs write into folders with different names (so no product may
+depend on where it is written) and a third run is a separate ``balloon design``
+process with another hash seed (so no product may depend on set or dict
+ordering of str keys, or on state left behind in the first process).
+Every file type is compared, binary meshes and figures included.
+
+Known exception (a bug, see test_dxf_does_not_depend_on_set_order): the DXF
+CLASSES section is written in the iteration order of a set of str (ezdxf's
+``EntityDB.dxf_types_in_use``), so gore.dxf changes with PYTHONHASHSEED
+(seeds 0 and 4 give different files); the cross-process comparison leaves the
+DXF out, and the set-order test pins the bug down in-process.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from ezdxf.entitydb import EntityDB
+
+from export.dxf import dxf_text
+from export.job import run_job
+from export.mission import load_mission
+
+ROOT = Path(__file__).resolve().parents[1]
+LIGHT = ROOT / "examples" / "light.toml"
+STEPS = 4
+
+#: Every kind of file the job writes, by suffix.
+KINDS = {"CSV": ".csv", "JSON": ".json", "DXF": ".dxf", "SVG": ".svg", "Markdown": ".md",
+         "USDA": ".usda", "STL": ".stl", "GLB": ".glb", "PNG": ".png"}
+
+
+def _mission_file(folder: Path) -> Path:
+    text = LIGHT.read_text().replace("steps = 16 ", f"steps = {STEPS} ")
+    path = folder / "light4.toml"
+    path.write_text(text)
+    assert load_mission(path).ascent.steps == STEPS
+    return path
+
+
+def _read(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def _differences(a: dict[str, bytes], b: dict[str, bytes], names: list[str]) -> list[str]:
+    out = []
+    for name in names:
+        x, y = a[name], b[name]
+        if x != y:
+            at = next((i for i, (u, v) in enumerate(zip(x, y, strict=False)) if u != v),
+                      min(len(x), len(y)))
+            out.append(f"{name}: {len(x)} vs {len(y)} bytes, first difference at byte {at}: "
+                       f"{x[max(0, at - 40):at + 40]!r} vs {y[max(0, at - 40):at + 40]!r}")
+    return out
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """Two runs of one mission file: (result of the first, bytes of run 1, bytes of run 2)."""
+    mission = load_mission(_mission_file(tmp_path_factory.mktemp("mission")))
+    first = tmp_path_factory.mktemp("a") / "first"
+    second = tmp_path_factory.mktemp("b") / "second-run" / "deeper"
+    result = run_job(mission, first)
+    run_job(mission, second)
+    return result, _read(first), _read(second)
+
+
+def test_both_runs_write_the_same_set_of_files(runs):
+    result, one, two = runs
+    assert sorted(one) == sorted(two) == sorted(p.name for p in result.files)
+    uncovered = [n for n in one if Path(n).suffix not in KINDS.values()]
+    assert not uncovered, f"a file type this test does not compare yet: {uncovered}"
+    assert not [n for n in one if n.endswith(".tmp")]
+
+
+@pytest.mark.parametrize("kind", list(KINDS))
+def test_byte_identical(kind, runs):
+    _, one, two = runs
+    names = [n for n in one if n.endswith(KINDS[kind])]
+    assert names, f"the job wrote no {kind} file"
+    assert all(len(one[n]) > 0 for n in names)
+    assert not _differences(one, two, names)
+
+
+def test_separate_process_with_another_hash_seed(runs, tmp_path):
+    _, one, _ = runs
+    mission = _mission_file(tmp_path)
+    out = tmp_path / "third"
+    env = {**os.environ, "PYTHONHASHSEED": "4242"}
+    proc = subprocess.run([sys.executable, "-m", "export.cli", "design", str(mission), "--out",
+                           str(out), "--quiet"], capture_output=True, text=True, env=env,
+                          cwd=tmp_path, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    three = _read(out)
+    assert sorted(three) == sorted(one)
+    # gore.dxf depends on the hash seed (see the module docstring): compared below instead.
+    assert not _differences(one, three, [n for n in sorted(one) if not n.endswith(".dxf")])
+
+
+@pytest.mark.xfail(strict=True, reason="bug: export.dxf writes the CLASSES section in the "
+                   "iteration order of ezdxf's EntityDB.dxf_types_in_use() (a set of str), so "
+                   "gore.dxf differs between processes (PYTHONHASHSEED=0 vs 4); register the "
+                   "classes in sorted order before writing")
+def test_dxf_does_not_depend_on_set_order(runs, monkeypatch):
+    result, one, _ = runs
+    real = EntityDB.dxf_types_in_use
+    texts = []
+    for reverse in (False, True):
+        monkeypatch.setattr(EntityDB, "dxf_types_in_use",
+                            lambda self, r=reverse: sorted(real(self), reverse=r))
+        texts.append(dxf_text(result.gores))
+    assert len(texts[0]) == len(one["gore.dxf"].decode("utf-8"))
+    assert texts[0] == texts[1]
