@@ -118,6 +118,9 @@ class _BranchWalker:
         self.history: list[tuple[float, np.ndarray]] = [(0.0, self.point)]
         self.step = _FIRST_STEP
         self.steps = 0
+        # The last Newton solve's figures, for the diagnostics of a failure.
+        self.last_iterations = 0
+        self.last_residual = math.nan
 
     # -- geometry of the continuation plane ----------------------------------
     def _plane(self, w: np.ndarray) -> np.ndarray:
@@ -185,9 +188,10 @@ class _BranchWalker:
         params = np.concatenate((
             [self.design.lam, self.design.length], self.r_d, self.point[self.ns:],
             [tangent[0] / self.design.length, tangent[1]], [self.step]))
-        sol, ok, iters, _ = solve(self.systems.arclength, self.systems.arclength_residual,
-                                  self._predict(self.step), params, tol=1e-6)
+        sol, ok, iters, res = solve(self.systems.arclength, self.systems.arclength_residual,
+                                    self._predict(self.step), params, tol=1e-6)
         self.steps += 1
+        self.last_iterations, self.last_residual = iters, res
         ok = ok and _is_physical(sol[:self.ns].reshape(-1, N_STATES).T)
         # Only move forward in tau once past the first step: the branch is a graph over ln tau.
         ok = ok and (secant is None or sol[self.ns + 1] > self.point[self.ns + 1] - 1e-12)
@@ -206,6 +210,7 @@ class _BranchWalker:
         v = np.concatenate((guess[:self.ns], [guess[self.ns]]))
         sol, ok, iters, res = solve(self.systems.ascent, self.systems.ascent_residual, v, params)
         self.steps += 1
+        self.last_iterations, self.last_residual = iters, res
         ok = ok and _is_physical(sol[:self.ns].reshape(-1, N_STATES).T)
         return sol, ok, iters, res
 
@@ -243,7 +248,8 @@ class _BranchWalker:
         raise ConvergenceError(
             f"ascent shape for sigma = {self.design.sigma:g}, tau = {tau:g} did not converge: "
             f"continuation stalled at tau = {math.exp(self.point[self.ns + 1]):.6g}",
-            {"continuation_steps": self.steps, "step": self.step,
+            {"continuation_steps": self.steps, "iterations": self.last_iterations,
+             "residual": self.last_residual, "step": self.step,
              "reached_tau": math.exp(self.point[self.ns + 1]), "a": self.point[self.ns]})
 
     def _shape(self, states: np.ndarray, a: float, tau: float, iters: int, res: float,

@@ -197,8 +197,12 @@ def size_balloon(
     if float_altitude is not None:
         float_altitude = check_real("float altitude", float_altitude, 0.0,
                                     atmosphere.ALTITUDE_MAX, low_open=True, unit="m")
+    superheat = check_real("superheat", superheat, 0.0, atmosphere.SUPERHEAT_MAX, unit="K")
+    atmosphere.molar_mass(gas)  # validates the name even when b_d is given
     if specific_buoyancy is not None:
-        b = check_real("specific buoyancy", specific_buoyancy, 0.0, math.inf, low_open=True,
+        # No gas lifts more than the weight of the air it displaces at sea level.
+        b = check_real("specific buoyancy", specific_buoyancy, 0.0,
+                       round(atmosphere.max_specific_buoyancy(), 4), low_open=True,
                        unit="N/m^3")
     elif float_altitude is not None:
         b = float(atmosphere.specific_buoyancy(float_altitude, gas, superheat))
@@ -210,7 +214,6 @@ def size_balloon(
             f"Sigma = {sigma:.4g} (from payload {m:g} kg, areal density {rho_a:g} kg/m^2, "
             f"b_d = {b:.4g} N/m^3) is out of range; allowed [0, {SIGMA_MAX:g}]: the film is "
             "too heavy for this payload")
-    atmosphere.molar_mass(gas)  # validates the name even when b_d is given
     return SizedBalloon(m, rho_a, b, float_altitude, gas, float(superheat), solve_design(sigma))
 
 

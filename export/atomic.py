@@ -10,7 +10,11 @@ from pathlib import Path
 
 def _stage(path: Path, data: bytes) -> str:
     """Write ``data`` to a new temporary file beside ``path``; return its name."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    except OSError as exc:
+        # Name the file the user asked for, not the temporary one.
+        raise OSError(exc.errno, exc.strerror, str(path)) from None
     try:
         # mkstemp creates the file 0600; give it the mode a plain open() would.
         os.fchmod(fd, 0o666 & ~_umask())
@@ -61,8 +65,17 @@ def write_files(folder: str | os.PathLike[str], products: Mapping[str, bytes]) -
         for tmp, _ in staged:
             _remove(tmp)
         raise
-    for tmp, target in staged:
-        os.replace(tmp, target)
+    done = 0
+    try:
+        for tmp, target in staged:
+            os.replace(tmp, target)
+            done += 1
+    except BaseException:
+        # A rename failed (rare: an I/O error): the folder now holds the files
+        # renamed so far; remove the rest of the temporary files.
+        for tmp, _ in staged[done:]:
+            _remove(tmp)
+        raise
     return [target for _, target in staged]
 
 

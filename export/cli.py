@@ -15,8 +15,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 from envelope.errors import BalloonError, ConvergenceError, InputError
 from envelope.validate import check_real
@@ -47,20 +49,51 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _number(name: str, text: str) -> float:
+def _number(name: str, text: str, low: float, high: float) -> float:
+    """``text`` as a number in [low, high], or an InputError naming both."""
     try:
         value = float(text)
     except ValueError:
-        raise InputError(f"{name} = {text!r} is not a number") from None
-    return value
+        raise InputError(f"{name} = {text.strip()!r} is not a number; allowed range "
+                         f"[{low:g}, {high:g}]") from None
+    return check_real(name, value, low, high)
+
+
+def _protect_negative_numbers(argv: Sequence[str]) -> list[str]:
+    """Let argparse take ``--sigma -1e-3`` or ``--tau -inf`` as values, not options.
+
+    argparse reads any word starting with '-' that is not a plain negative
+    integer or decimal as an option; a leading space makes it a value (float()
+    ignores the space), so the range check can name it.
+    """
+    out = []
+    for word in argv:
+        if word.startswith("-") and not word.startswith("--"):
+            try:
+                float(word)
+            except ValueError:
+                pass
+            else:
+                word = " " + word
+        out.append(word)
+    return out
+
+
+def _check_plot_path(path: str) -> None:
+    folder = Path(path).expanduser().resolve().parent
+    if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
+        raise InputError(f"--plot {path!r}: folder {str(folder)!r} does not exist or is "
+                         "not writable")
 
 
 def _shape(args: argparse.Namespace) -> int:
     from envelope.ascent import TAU_MAX, solve_ascent_series
     from envelope.design import SIGMA_MAX, solve_design
 
-    sigma = check_real("--sigma", _number("--sigma", args.sigma), 0.0, SIGMA_MAX)
-    taus = [check_real("--tau", _number("--tau", t), 1.0, TAU_MAX) for t in args.tau or []]
+    sigma = _number("--sigma", args.sigma, 0.0, SIGMA_MAX)
+    taus = [_number("--tau", t, 1.0, TAU_MAX) for t in args.tau or []]
+    if args.plot:
+        _check_plot_path(args.plot)
     design = solve_design(sigma)
     shapes = list(solve_ascent_series(design, taus)) if taus else [design]
     if args.plot:
@@ -135,9 +168,19 @@ def summary_text(result) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``balloon`` command; returns the exit status."""
-    args = _parser().parse_args(argv)
+    args = _parser().parse_args(_protect_negative_numbers(
+        sys.argv[1:] if argv is None else argv))
     try:
-        return _shape(args) if args.command == "shape" else _design(args)
+        status = _shape(args) if args.command == "shape" else _design(args)
+        # Flush here, inside the handlers: a closed pipe (| head) then ends
+        # quietly instead of failing at interpreter exit.
+        sys.stdout.flush()
+        return status
+    except BrokenPipeError:
+        # The reader of our output went away: not an error of ours. Point
+        # stdout at devnull so the interpreter's final flush cannot fail.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except InputError as exc:
         print(f"balloon: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
@@ -158,10 +201,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_FAILURE
     except KeyboardInterrupt:
         return 130
-    except BrokenPipeError:
-        # The reader of our output went away (e.g. `| head`): not an error of ours.
-        sys.stderr.close()
-        return 0
 
 
 if __name__ == "__main__":

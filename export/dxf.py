@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import io
 import os
+from collections import OrderedDict
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -165,6 +166,11 @@ def dxf_text(pattern: GorePattern, *, gore_index: int | None = None,
     auditor = doc.audit()
     if auditor.has_errors:
         raise BalloonError(f"DXF audit found {len(auditor.errors)} errors in the gore drawing")
+    # ezdxf adds a CLASS for each entity type in use, iterating over a set of
+    # strings: the order would follow PYTHONHASHSEED. Add them now, in sorted
+    # order; the write then finds them all present and keeps that order.
+    doc.classes.add_required_classes(doc.dxfversion)
+    doc.classes.classes = OrderedDict(sorted(doc.classes.classes.items()))
     stream = io.StringIO()
     with fixed_metadata():
         doc.write(stream)

@@ -112,12 +112,23 @@ def size_mission(mission: Mission) -> SizedBalloon:
 def cut_mission_gores(mission: Mission, balloon: SizedBalloon) -> GorePattern:
     """The gore pattern of a mission's design shape."""
     g = mission.gores
-    return cut_gores(balloon.meridian(stations=GORE_STATIONS), count=g.count,
-                     film_width=g.film_width, seam_allowance=g.seam_allowance,
-                     base_fitting_radius=g.base_fitting_radius,
-                     apex_fitting_radius=g.apex_fitting_radius, width=g.width,
-                     station_spacing=g.station_spacing,
-                     areal_density=mission.envelope.areal_density)
+    try:
+        return cut_gores(balloon.meridian(stations=GORE_STATIONS), count=g.count,
+                         film_width=g.film_width, seam_allowance=g.seam_allowance,
+                         base_fitting_radius=g.base_fitting_radius,
+                         apex_fitting_radius=g.apex_fitting_radius, width=g.width,
+                         station_spacing=g.station_spacing,
+                         areal_density=mission.envelope.areal_density)
+    except InputError as exc:
+        # Name the value as the mission file does ([gores] section).
+        text = str(exc)
+        if text.split(" ", 1)[0] in _GORE_KEYS:
+            raise InputError(f"gores.{text}") from None
+        raise
+
+
+_GORE_KEYS = ("count", "film_width", "seam_allowance", "base_fitting_radius",
+              "apex_fitting_radius", "width", "station_spacing")
 
 
 def run_job(

@@ -23,6 +23,7 @@ import numpy as np
 from envelope import atmosphere
 from envelope.errors import InputError
 from envelope.validate import check_int, check_real
+from gores.pattern import MAX_GORES
 
 #: Gore count policy when the file gives neither ``gores.count`` nor
 #: ``gores.film_width``: choose the count from a film roll of this width, m.
@@ -65,7 +66,7 @@ MISSION_KEYS: tuple[KeySpec, ...] = (
     KeySpec("float.specific_buoyancy", "number", "N/m^3", None, "(0, g*rho_air(0) ~ 12.01]",
             "Optional: fixes the specific buoyancy b_d at float instead of atmosphere + "
             "gas + superheat; the ascent still uses the atmosphere for tau."),
-    KeySpec("gores.count", "integer", "", None, ">= 3",
+    KeySpec("gores.count", "integer", "", None, "[3, 1000]",
             "Number of gores (= number of tendons). Give this or gores.film_width, "
             "not both; with neither, film_width = 2.6 m is used."),
     KeySpec("gores.film_width", "number", "m", None, "> 2 * seam_allowance",
@@ -221,7 +222,7 @@ class GoreSpec:
             raise InputError("gores.count and gores.film_width are both given; give exactly one "
                              "(the count, or the roll width to choose the count from)")
         if self.count is not None:
-            _set(self, "count", check_int("gores.count", self.count, 3))
+            _set(self, "count", check_int("gores.count", self.count, 3, MAX_GORES))
             return
         fw = DEFAULT_FILM_WIDTH if self.film_width is None else self.film_width
         fw = check_real("gores.film_width", fw, 0.0, low_open=True, unit="m")

@@ -40,6 +40,9 @@ from envelope.validate import check_int, check_real
 
 WIDTH_MODES = ("arc", "chord")
 MAX_STATIONS = 1_000_000
+#: Largest gore count: scientific balloons have up to a few hundred gores; a
+#: count beyond this comes from a unit mistake (a roll width in m given in km).
+MAX_GORES = 1000
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
 
 
@@ -219,15 +222,20 @@ def _choose_count(r_max: float, allowance: float, film_width: float, width: str)
         raise InputError(
             f"film_width = {film_width!r} m leaves no room for two seam allowances of "
             f"{allowance!r} m; allowed range (2*seam_allowance, inf) = ({2 * allowance:g}, inf) m")
+    def fits(m: int) -> bool:
+        return 2.0 * (_half_width_factor(m, width) * r_max + allowance) <= film_width
+
+    if not fits(MAX_GORES):
+        narrowest = 2.0 * (_half_width_factor(MAX_GORES, width) * r_max + allowance)
+        raise InputError(
+            f"film_width = {film_width!r} m is out of range: the gores would have to number "
+            f"more than {MAX_GORES}; allowed range [{narrowest:.6g}, inf) m for this balloon")
     if width == "arc":
         n = math.ceil(2.0 * math.pi * r_max / room)
     else:
         ratio = room / (2.0 * r_max)
         n = 3 if ratio >= math.sin(math.pi / 3) else math.ceil(math.pi / math.asin(ratio))
-    n = max(3, n)
-
-    def fits(m: int) -> bool:
-        return 2.0 * (_half_width_factor(m, width) * r_max + allowance) <= film_width
+    n = min(max(3, n), MAX_GORES)
 
     while n > 3 and fits(n - 1):
         n -= 1
@@ -325,7 +333,7 @@ def cut_gores(
         roll = check_real("film_width", film_width, 0.0, low_open=True, unit="m")
         n = _choose_count(r_max, a, roll, width)
     else:
-        n = check_int("count", count, 3)
+        n = check_int("count", count, 3, MAX_GORES)
     k = _half_width_factor(n, width)
 
     s_base, s_apex = _trim(spline, s, rb, "base"), _trim(spline, s, ra, "apex")

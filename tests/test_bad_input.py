@@ -9,7 +9,7 @@ new key is covered without editing this file. The API-level cases check that
 solve_design, solve_ascent, size_balloon and cut_gores raise InputError (a
 ValueError) for the same kinds of values.
 
-Cases marked ``xfail(strict=True)`` are known bugs (their reason says which);
+Cases marked ``xfail(strict=True)`` would be known bugs (their reason says which);
 they turn into failures once the bug is fixed, so the marker gets removed.
 """
 
@@ -214,12 +214,6 @@ def test_bad_numeric_key(spec, value, tmp_path, capsys):
 
 # -- balloon shape: Sigma and tau ----------------------------------------------------------------
 
-_ARGPARSE_NEG = pytest.mark.xfail(
-    strict=True, reason="bug: argparse takes '-inf' / '-1e-3' for an option: 'expected one "
-    "argument' plus a usage block (3 lines), value and range not named")
-_NO_RANGE = pytest.mark.xfail(
-    strict=True, reason="bug: export.cli._number says \"is not a number\" without the allowed "
-    "range")
 SIGMA_RANGE = f"allowed range [0, {SIGMA_MAX:g}]"
 TAU_RANGE = f"allowed range [1, {TAU_MAX:g}]"
 
@@ -232,16 +226,11 @@ SHAPE_CASES = [
     pytest.param(["--sigma", "1e400"], "--sigma = inf", SIGMA_RANGE, id="sigma=1e400"),
     pytest.param(["--sigma", "4.5"], "--sigma = 4.5", SIGMA_RANGE, id="sigma=4.5-too-large"),
     pytest.param(["--sigma", "1e6"], "--sigma = 1000000.0", SIGMA_RANGE, id="sigma=1e6"),
-    pytest.param(["--sigma", "-inf"], "--sigma", SIGMA_RANGE, id="sigma=-inf-spaced",
-                 marks=_ARGPARSE_NEG),
-    pytest.param(["--sigma", "-1e-3"], "--sigma", SIGMA_RANGE, id="sigma=-1e-3-spaced",
-                 marks=_ARGPARSE_NEG),
-    pytest.param(["--sigma", "abc"], "--sigma = 'abc'", SIGMA_RANGE, id="sigma=abc",
-                 marks=_NO_RANGE),
-    pytest.param(["--sigma", ""], "--sigma = ''", SIGMA_RANGE, id="sigma=empty",
-                 marks=_NO_RANGE),
-    pytest.param(["--sigma", "0x1"], "--sigma = '0x1'", SIGMA_RANGE, id="sigma=hex",
-                 marks=_NO_RANGE),
+    pytest.param(["--sigma", "-inf"], "--sigma", SIGMA_RANGE, id="sigma=-inf-spaced"),
+    pytest.param(["--sigma", "-1e-3"], "--sigma", SIGMA_RANGE, id="sigma=-1e-3-spaced"),
+    pytest.param(["--sigma", "abc"], "--sigma = 'abc'", SIGMA_RANGE, id="sigma=abc"),
+    pytest.param(["--sigma", ""], "--sigma = ''", SIGMA_RANGE, id="sigma=empty"),
+    pytest.param(["--sigma", "0x1"], "--sigma = '0x1'", SIGMA_RANGE, id="sigma=hex"),
     pytest.param(["--sigma", "0.5", "--tau", "0.5"], "--tau = 0.5", TAU_RANGE, id="tau=0.5"),
     pytest.param(["--sigma", "0.5", "--tau", "0"], "--tau = 0.0", TAU_RANGE, id="tau=0"),
     pytest.param(["--sigma", "0.5", "--tau", "-2"], "--tau = -2.0", TAU_RANGE, id="tau=-2"),
@@ -252,8 +241,7 @@ SHAPE_CASES = [
                  id="tau=1e5-too-large"),
     pytest.param(["--sigma", "0.5", "--tau", "2", "nan"], "--tau = nan", TAU_RANGE,
                  id="tau=good-then-nan"),
-    pytest.param(["--sigma", "0.5", "--tau", "two"], "--tau = 'two'", TAU_RANGE, id="tau=two",
-                 marks=_NO_RANGE),
+    pytest.param(["--sigma", "0.5", "--tau", "two"], "--tau = 'two'", TAU_RANGE, id="tau=two"),
 ]
 
 
@@ -286,7 +274,7 @@ MISSION_CASES = [
                  id="one-ascent-step"),
     pytest.param("ascent.steps", 10001, ["ascent.steps = 10001", "allowed range [2, 10000]"],
                  id="too-many-ascent-steps"),
-    pytest.param("gores.count", 2, ["gores.count = 2", "allowed range [3, inf]"],
+    pytest.param("gores.count", 2, ["gores.count = 2", "allowed range [3, 1000]"],
                  id="two-gores"),
     pytest.param("gores.film_width", 0.02,
                  ["gores.film_width = 0.02", "allowed range", "seam_allowance"],
@@ -424,12 +412,10 @@ def film_too_narrow_for_any_count(tmp_path_factory):
 
 def test_film_roll_too_narrow_for_any_gore_count(film_too_narrow_for_any_count):
     code, err, out = film_too_narrow_for_any_count
-    assert_one_clear_line(code, err, "allowed range [3, 65536]")
+    assert_one_clear_line(code, err, "allowed range")
     assert_nothing_written(out)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: the message names n_gores = 843100 (from the mesh "
-                   "exporter), not the mission key gores.film_width the user gave")
 def test_film_roll_too_narrow_names_the_mission_key(film_too_narrow_for_any_count):
     code, err, _ = film_too_narrow_for_any_count
     assert_one_clear_line(code, err, "gores.film_width = 0.0201")
@@ -437,14 +423,9 @@ def test_film_roll_too_narrow_names_the_mission_key(film_too_narrow_for_any_coun
 
 # -- balloon shape --plot into a place that cannot hold a file ---------------------------------
 
-_PLOT_BUG = pytest.mark.xfail(strict=True, reason="bug: an unwritable --plot path is not "
-                              "checked: exit 1 and the message names the temporary file "
-                              "('.p.png.XXXX.tmp'), not the --plot path the user gave")
-
-
 @pytest.mark.parametrize("where", [
-    pytest.param(lambda t: t / "missing" / "p.png", id="missing-folder", marks=_PLOT_BUG),
-    pytest.param(lambda t: t / "file.txt" / "p.png", id="under-a-file", marks=_PLOT_BUG),
+    pytest.param(lambda t: t / "missing" / "p.png", id="missing-folder"),
+    pytest.param(lambda t: t / "file.txt" / "p.png", id="under-a-file"),
 ])
 def test_plot_path_that_cannot_be_written(where, tmp_path, capsys):
     (tmp_path / "file.txt").write_text("x")
@@ -575,15 +556,10 @@ def test_size_balloon_rejects(name, value, words):
     assert words in str(info.value)
 
 
-_SUPERHEAT_UNCHECKED = pytest.mark.xfail(
-    strict=True, reason="bug: size_balloon checks superheat only when it computes b_d from the "
-    "atmosphere; with specific_buoyancy given, NaN/-1 pass and 'x' raises a bare ValueError")
-
-
 @pytest.mark.parametrize("value", [
-    pytest.param(math.nan, id="nan", marks=_SUPERHEAT_UNCHECKED),
-    pytest.param(-1.0, id="negative", marks=_SUPERHEAT_UNCHECKED),
-    pytest.param("x", id="string", marks=_SUPERHEAT_UNCHECKED),
+    pytest.param(math.nan, id="nan"),
+    pytest.param(-1.0, id="negative"),
+    pytest.param("x", id="string"),
 ])
 def test_size_balloon_checks_superheat_with_specific_buoyancy(value):
     with pytest.raises(InputError, match="superheat"):
@@ -591,8 +567,6 @@ def test_size_balloon_checks_superheat_with_specific_buoyancy(value):
                      superheat=value)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: size_balloon accepts any b_d > 0; the mission "
-                   "file allows (0, g*rho_air(0) ~ 12.01] N/m^3")
 def test_size_balloon_rejects_impossible_specific_buoyancy():
     with pytest.raises(InputError, match="specific buoyancy"):
         size_balloon(100.0, 0.016, specific_buoyancy=100.0)
@@ -605,14 +579,17 @@ def meridian():
 
 
 CUT_CASES = [
-    pytest.param({"count": 2}, "count = 2 is out of range; allowed range [3, inf]", id="count=2"),
-    pytest.param({"count": 0}, "allowed range [3, inf]", id="count=0"),
-    pytest.param({"count": -3}, "allowed range [3, inf]", id="count=-3"),
-    pytest.param({"count": 3.5}, "allowed range [3, inf]", id="count=3.5"),
-    pytest.param({"count": math.nan}, "allowed range [3, inf]", id="count=nan"),
-    pytest.param({"count": math.inf}, "allowed range [3, inf]", id="count=inf"),
-    pytest.param({"count": "60"}, "allowed range [3, inf]", id="count=string"),
-    pytest.param({"count": True}, "allowed range [3, inf]", id="count=bool"),
+    pytest.param({"count": 2}, "count = 2 is out of range; allowed range [3, 1000]",
+                 id="count=2"),
+    pytest.param({"count": 0}, "allowed range [3, 1000]", id="count=0"),
+    pytest.param({"count": -3}, "allowed range [3, 1000]", id="count=-3"),
+    pytest.param({"count": 3.5}, "allowed range [3, 1000]", id="count=3.5"),
+    pytest.param({"count": 1001}, "count = 1001 is out of range; allowed range [3, 1000]",
+                 id="count=1001"),
+    pytest.param({"count": math.nan}, "allowed range [3, 1000]", id="count=nan"),
+    pytest.param({"count": math.inf}, "allowed range [3, 1000]", id="count=inf"),
+    pytest.param({"count": "60"}, "allowed range [3, 1000]", id="count=string"),
+    pytest.param({"count": True}, "allowed range [3, 1000]", id="count=bool"),
     pytest.param({"film_width": 0.0}, "film_width = 0.0 is out of range", id="film=0"),
     pytest.param({"film_width": -1.0}, "film_width = -1.0", id="film=negative"),
     pytest.param({"film_width": math.nan}, "film_width = nan", id="film=nan"),
@@ -677,9 +654,6 @@ def _cut_huge(queue) -> None:
         queue.put(f"{type(exc).__name__}: {exc}")
 
 
-@pytest.mark.xfail(strict=True, reason="bug: gores.pattern._choose_count loops (practically "
-                   "forever) when N is beyond float resolution: payload.mass = 1e300 hangs "
-                   "`balloon design`; the count should be capped (mesh allows 65536) first")
 def test_cut_gores_on_a_huge_balloon_fails_fast():
     ctx = multiprocessing.get_context("fork")
     queue = ctx.Queue()

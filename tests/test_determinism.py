@@ -99,14 +99,9 @@ def test_separate_process_with_another_hash_seed(runs, tmp_path):
     assert proc.returncode == 0, proc.stderr
     three = _read(out)
     assert sorted(three) == sorted(one)
-    # gore.dxf depends on the hash seed (see the module docstring): compared below instead.
-    assert not _differences(one, three, [n for n in sorted(one) if not n.endswith(".dxf")])
+    assert not _differences(one, three, sorted(one))
 
 
-@pytest.mark.xfail(strict=True, reason="bug: export.dxf writes the CLASSES section in the "
-                   "iteration order of ezdxf's EntityDB.dxf_types_in_use() (a set of str), so "
-                   "gore.dxf differs between processes (PYTHONHASHSEED=0 vs 4); register the "
-                   "classes in sorted order before writing")
 def test_dxf_does_not_depend_on_set_order(runs, monkeypatch):
     result, one, _ = runs
     real = EntityDB.dxf_types_in_use

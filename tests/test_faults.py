@@ -7,7 +7,7 @@ temporary file behind. (b) A Newton solve capped below what it needs (or told
 it failed) must raise ConvergenceError with its diagnostics, never return a
 shape, and the CLI must say so with exit status 3, no traceback, no files.
 
-Tests marked ``xfail(strict=True)`` are known bugs (the reason says which).
+Tests marked ``xfail(strict=True)`` would be known bugs (the reason says which).
 """
 
 from __future__ import annotations
@@ -155,8 +155,6 @@ def test_cli_reports_a_failed_write_in_one_line(out_dir, first_run, tmp_path, mo
     _assert_untouched(out_dir, snap)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: export.atomic.write_files does not clean up when a "
-                   "rename (os.replace) fails: every later temporary file stays in the folder")
 def test_failed_rename_leaves_no_temporary_file(tmp_path, monkeypatch):
     (tmp_path / "b.txt").write_bytes(b"old b")
     products = {"a.txt": b"new a", "b.txt": b"new b", "c.txt": b"new c", "d.txt": b"new d"}
@@ -312,14 +310,8 @@ def test_real_process_reports_convergence_failure_without_traceback(tmp_path):
 # -- the reader of our output goes away (`balloon shape ... | head -1`) --------------------------
 
 @pytest.mark.parametrize("unbuffered", [
-    pytest.param("1", id="unbuffered-write-inside-main", marks=pytest.mark.xfail(
-        strict=True, reason="bug (ad24245): `except OSError` in export.cli.main comes before "
-        "`except BrokenPipeError` (a subclass), so a closed pipe is reported as 'could not "
-        "write: Broken pipe', exit 1; the BrokenPipeError branch is unreachable")),
-    pytest.param("", id="buffered-write-at-exit", marks=pytest.mark.xfail(
-        strict=True, reason="bug: with buffered stdout the JSON is written when the interpreter "
-        "exits, after main returned: 'Exception ignored ... BrokenPipeError', exit 120; main "
-        "should flush stdout inside its try")),
+    pytest.param("1", id="unbuffered-write-inside-main"),
+    pytest.param("", id="buffered-write-at-exit"),
 ])
 def test_closed_stdout_pipe_is_not_an_error(unbuffered, tmp_path):
     env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}

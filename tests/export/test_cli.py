@@ -25,10 +25,12 @@ def _reference_rows(name: str) -> list[dict[str, float]]:
 
 
 def test_shape_json_design(capsys):
-    assert main(["shape", "--sigma", "0.4", "--json"]) == 0
+    # Sigma = 0.5: the 0.4 row of Smalley's table is 1.54e-3 deg off the solution
+    # both methods agree on (a strict xfail in tests/envelope/test_design.py).
+    assert main(["shape", "--sigma", "0.5", "--json"]) == 0
     obj = json.loads(capsys.readouterr().out)
     assert SHAPE_KEYS <= obj.keys()
-    ref = next(r for r in _reference_rows("design_sigma_0_1.csv") if r["sigma"] == 0.4)
+    ref = next(r for r in _reference_rows("design_sigma_0_1.csv") if r["sigma"] == 0.5)
     # Smalley's table, printed to 3 decimals (tolerance stated in the file).
     assert abs(obj["theta0_deg"] - ref["theta0_deg"]) <= 1.5e-3
     assert abs(obj["length"] - ref["length"]) <= 1.5e-3
@@ -67,7 +69,8 @@ def test_shape_plot_writes_png(tmp_path, capsys):
     (["shape", "--sigma", "-0.1"], "--sigma = -0.1 is out of range; allowed range [0, 4]"),
     (["shape", "--sigma", "nan"], "--sigma = nan is not finite"),
     (["shape", "--sigma", "inf"], "--sigma = inf is not finite"),
-    (["shape", "--sigma", "abc"], "--sigma = 'abc' is not a number"),
+    (["shape", "--sigma", "abc"], "--sigma = 'abc' is not a number; allowed range [0, 4]"),
+    (["shape", "--sigma", "-1e-3"], "--sigma = -0.001 is out of range; allowed range [0, 4]"),
     (["shape", "--sigma", "9"], "allowed range [0, 4]"),
     (["shape", "--sigma", "0.4", "--tau", "0.9"], "--tau = 0.9 is out of range; allowed range"),
     (["shape", "--sigma", "0.4", "--tau", "nan"], "--tau = nan is not finite"),
