@@ -1,0 +1,93 @@
+"""The example scripts and mission files run, and reproduce the published tables."""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from export.job import run_job
+from export.mission import load_mission
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
+DATA = ROOT / "tests" / "data"
+
+
+def _load(name: str):
+    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _reference(name: str) -> list[dict[str, float]]:
+    with open(DATA / name, newline="") as fh:
+        rows = [line for line in fh if not line.startswith("#")]
+    return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(rows)]
+
+
+SMALLEY = _reference("design_sigma_0_1.csv")
+BAGINSKI = _reference("ascent_sigma_0_4.csv")
+#: The one row of Smalley's table the model's solution misses (see
+#: tests/envelope/test_design.py, where it is a strict xfail too).
+SMALLEY_OFF = {(0.4, "theta0_deg")}
+
+
+@pytest.fixture(scope="module")
+def smalley_rows():
+    return {r["sigma"]: r for r in _load("smalley_table").smalley_table()}
+
+
+@pytest.mark.parametrize("ref", SMALLEY, ids=lambda r: f"sigma={r['sigma']}")
+@pytest.mark.parametrize("qty", ["theta0_deg", "length"])
+def test_smalley_table_script(smalley_rows, ref, qty, request):
+    if (ref["sigma"], qty) in SMALLEY_OFF:
+        request.applymarker(pytest.mark.xfail(strict=True, reason=(
+            "Smalley prints 67.918 deg; the solution is 67.91954 deg (1.54e-3 off, the file "
+            "allows 1.5e-3)")))
+    # Printed to 3 decimals: the file's tolerance is 1.5e-3 for both columns.
+    assert abs(smalley_rows[ref["sigma"]][qty] - ref[qty]) <= 1.5e-3
+
+
+def test_ascent_table_script():
+    rows = _load("ascent_table").ascent_table(0.4, [r["tau"] for r in BAGINSKI])
+    assert len(rows) == len(BAGINSKI)
+    for got, ref in zip(rows, BAGINSKI, strict=True):
+        # Tolerances from the file: 0.03 deg and 2e-3 in a.
+        assert abs(got["theta0_deg"] - ref["theta0_deg"]) <= 0.03, ref
+        assert abs(got["a"] - ref["a"]) <= 2e-3, ref
+        # Force balance: the gas volume is V_design / tau.
+        assert got["volume"] * got["tau"] == pytest.approx(rows[0]["volume"], rel=1e-8)
+
+
+def test_ascent_family_script(tmp_path):
+    out = _load("ascent_family").draw(0.4, tmp_path / "family.png")
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("script", ["smalley_table.py", "ascent_table.py"])
+def test_scripts_run_from_the_command_line(script):
+    proc = subprocess.run([sys.executable, str(EXAMPLES / script)], capture_output=True,
+                          text=True, timeout=120, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert len(lines) >= 7 and "Traceback" not in proc.stderr
+
+
+@pytest.mark.parametrize("name", ["light", "heavy"])
+def test_mission_examples_run(name, tmp_path):
+    mission = load_mission(EXAMPLES / f"{name}.toml")
+    result = run_job(mission, tmp_path)
+    s = result.summary
+    assert (tmp_path / "report.md").exists() and s["n_gores"] >= 3
+    # Vertical force balance at float in SI: b_d V = L + w A.
+    lift = s["specific_buoyancy_N_m3"] * s["volume_m3"]
+    weight = 9.80665 * (s["payload_mass_kg"] + s["film_mass_kg"])
+    assert lift == pytest.approx(weight, rel=1e-8)
+    assert math.isfinite(s["apex_pressure_Pa"]) and s["apex_pressure_Pa"] > 0
