@@ -133,16 +133,30 @@ class _BranchWalker:
         d = self._plane(self.history[-1][1]) - self._plane(self.history[-2][1])
         return d / np.hypot(*d)
 
-    def _extrapolate(self, sigma: float) -> np.ndarray:
-        """Polynomial (up to quadratic) through the last points, at arclength ``sigma``."""
-        pts = self.history[-3:]
-        out = np.zeros_like(self.point)
-        for i, (si, wi) in enumerate(pts):
+    def _weights(self, sigma: float) -> list[float]:
+        """Lagrange weights of the last (up to three) points at arclength ``sigma``."""
+        knots = [si for si, _ in self.history[-3:]]
+        out = []
+        for i, si in enumerate(knots):
             c = 1.0
-            for j, (sj, _) in enumerate(pts):
+            for j, sj in enumerate(knots):
                 if j != i:
                     c *= (sigma - sj) / (si - sj)
-            out += c * wi
+            out.append(c)
+        return out
+
+    def _extrapolate(self, sigma: float, index: int | None = None) -> np.ndarray | float:
+        """Polynomial (up to quadratic) through the last points, at arclength ``sigma``.
+
+        With ``index``, only that component (a float): cheap inside root finding.
+        """
+        pts = [w for _, w in self.history[-3:]]
+        weights = self._weights(sigma)
+        if index is not None:
+            return float(sum(c * w[index] for c, w in zip(weights, pts, strict=True)))
+        out = weights[0] * pts[0]
+        for c, w in zip(weights[1:], pts[1:], strict=True):
+            out = out + c * w
         return out
 
     def _predict(self, ds: float) -> np.ndarray:
@@ -161,10 +175,11 @@ class _BranchWalker:
         sigma = s0 + (log_tau - lt0) * (s0 - s1) / (lt0 - lt1)
         if len(self.history) >= 3:
             # Newton on the quadratic ln tau(sigma), from the secant estimate.
+            lt = self.ns + 1
             for _ in range(8):
                 h = 1e-6 * max(1.0, abs(sigma))
-                f = self._extrapolate(sigma)[self.ns + 1] - log_tau
-                df = (self._extrapolate(sigma + h)[self.ns + 1] - f - log_tau) / h
+                f = self._extrapolate(sigma, lt) - log_tau
+                df = (self._extrapolate(sigma + h, lt) - f - log_tau) / h
                 if df <= 0:
                     break
                 sigma -= f / df

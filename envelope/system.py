@@ -184,14 +184,16 @@ def build_systems(spec: MeshSpec) -> Systems:
     arc_res = ca.vertcat(*res, *_boundary_residual(xc), arc_eq)
     arc_p = ca.vertcat(lam, length, r_d.T, prev, tangent, step)
 
+    # The residual checks return max |residual| only: converting a full
+    # residual vector back to numpy would cost more than evaluating it.
     return Systems(
         mesh=mesh,
         design=_newton("design", u, lam, design_res, NEWTON_MAX_ITER),
-        design_residual=ca.Function("design_res", [u, lam], [design_res]),
+        design_residual=ca.Function("design_res", [u, lam], [ca.norm_inf(design_res)]),
         ascent=_newton("ascent", v, ascent_p, ascent_res, STEP_MAX_ITER),
-        ascent_residual=ca.Function("ascent_res", [v, ascent_p], [ascent_res]),
+        ascent_residual=ca.Function("ascent_res", [v, ascent_p], [ca.norm_inf(ascent_res)]),
         arclength=_newton("arclength", w, arc_p, arc_res, PATH_MAX_ITER, PATH_ABSTOL),
-        arclength_residual=ca.Function("arc_res", [w, arc_p], [arc_res]),
+        arclength_residual=ca.Function("arc_res", [w, arc_p], [ca.norm_inf(arc_res)]),
     )
 
 
@@ -200,10 +202,12 @@ def solve(fn: ca.Function, residual: ca.Function, guess: np.ndarray,
     """Run one Newton solve; return (solution, converged, iterations, max |residual|).
 
     Converged means CasADi reports success and the residual, evaluated
-    afresh at the solution, is finite and below ``tol``.
+    afresh at the solution, is finite and below ``tol`` (a non-finite entry
+    of the solution makes it non-finite too).
     """
-    sol = np.asarray(fn(guess, params)).ravel()
+    out = fn(guess, params)
     stats = fn.stats()
-    res = float(np.max(np.abs(np.asarray(residual(sol, params)))))
-    ok = bool(stats.get("success", False)) and bool(np.all(np.isfinite(sol))) and res < tol
+    res = float(residual(out, params))
+    sol = out.full().ravel()
+    ok = bool(stats.get("success", False)) and math.isfinite(res) and res < tol
     return sol, ok, int(stats.get("iter_count", -1)), res
