@@ -17,6 +17,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from envelope.errors import InputError
 from envelope.loads import LoadTable, load_table, load_tables
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
@@ -195,8 +197,9 @@ def run_job(
 
 def _family(states: tuple[AscentState, ...], most: int = 9) -> tuple[list, list[str]]:
     """About ``most`` shapes of the ascent for the figures (float first), with labels."""
-    step = max(1, math.ceil((len(states) - 1) / (most - 1)))
-    picked = [states[-1]] + list(states[-1 - step::-step])
+    # Float first, launch last, evenly between.
+    idx = np.unique(np.round(np.linspace(len(states) - 1, 0, most)).astype(int))[::-1]
+    picked = [states[i] for i in idx]
     labels = [f"{s.altitude / 1000:.1f} km, tau = {s.tau:.3g}" for s in picked]
     labels[0] = f"float {labels[0]}"
     return [s.shape for s in picked], labels
