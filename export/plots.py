@@ -29,6 +29,18 @@ def _png(fig: Figure) -> bytes:
     return buf.getvalue()
 
 
+def _curves(shapes: Sequence[Shape], labels: Sequence[str] | None):
+    """Each shape sampled, with its line style: colour along viridis, the design bold."""
+    cmap = matplotlib.colormaps["viridis"]
+    n = len(shapes)
+    for i, shape in enumerate(shapes):
+        yield shape.sample(401), {
+            "color": cmap(0.9 * i / max(n - 1, 1)),
+            "lw": 2.2 if shape.is_design else 1.2,
+            "label": labels[i] if labels else f"tau = {shape.tau:.3g}",
+        }
+
+
 def profiles_png(shapes: Sequence[Shape], labels: Sequence[str] | None = None,
                  title: str = "") -> bytes:
     """Meridian profiles, nondimensional (units of lambda), base at the origin.
@@ -45,15 +57,10 @@ def profiles_png(shapes: Sequence[Shape], labels: Sequence[str] | None = None,
     """
     fig = Figure(figsize=(6.4, 7.2))
     ax = fig.add_subplot()
-    cmap = matplotlib.colormaps["viridis"]
     n = len(shapes)
-    for i, shape in enumerate(shapes):
-        p = shape.sample(401)
-        colour = cmap(0.9 * i / max(n - 1, 1))
-        label = labels[i] if labels else f"tau = {shape.tau:.3g}"
-        lw = 2.2 if shape.is_design else 1.2
-        ax.plot(p.r, p.z, color=colour, lw=lw, label=label)
-        ax.plot(-p.r, p.z, color=colour, lw=lw)
+    for p, style in _curves(shapes, labels):
+        ax.plot(p.r, p.z, **style)
+        ax.plot(-p.r, p.z, **{**style, "label": None})
     ax.axvline(0.0, color="0.6", lw=0.6, ls=":")
     ax.set_aspect("equal")
     ax.set_xlabel("r / lambda")
@@ -71,14 +78,8 @@ def tendon_load_png(shapes: Sequence[Shape], weight: float, length_scale: float,
     """Load on each tendon, ``2*pi*Q*L/N`` (N), along the meridian (m from the base)."""
     fig = Figure(figsize=(7.2, 4.4))
     ax = fig.add_subplot()
-    cmap = matplotlib.colormaps["viridis"]
-    n = len(shapes)
-    for i, shape in enumerate(shapes):
-        p = shape.sample(401)
-        load = 2.0 * np.pi * p.Q * weight / n_tendons
-        label = labels[i] if labels else f"tau = {shape.tau:.3g}"
-        ax.plot(p.s * length_scale, load, color=cmap(0.9 * i / max(n - 1, 1)),
-                lw=2.2 if shape.is_design else 1.2, label=label)
+    for p, style in _curves(shapes, labels):
+        ax.plot(p.s * length_scale, 2.0 * np.pi * p.Q * weight / n_tendons, **style)
     ax.set_xlabel("arc length from the base fitting, s (m)")
     ax.set_ylabel(f"load per tendon (N), {n_tendons} tendons")
     ax.set_title("Meridional tendon load")
