@@ -112,7 +112,9 @@ def _shape(args: argparse.Namespace) -> int:
               f"   height = {o['height']:.6f}")
         print(f"  volume = {o['volume']:.6f}   area = {o['area']:.6f}"
               f"   Q base/apex = {o['tension_base']:.6f} / {o['tension_apex']:.6f}")
-        print(f"  force balance error = {o['force_balance_error']:.2e}"
+        rel = o["force_balance_error"] / (1.0 + s.lam * o["design_area"])
+        print(f"  force balance tau*V - (1 + Lam*A_d) = {o['force_balance_error']:.2e}"
+              f" (relative {rel:.1e})"
               f"   ({s.diagnostics.iterations} Newton iterations,"
               f" {s.diagnostics.seconds * 1e3:.1f} ms)")
     return 0

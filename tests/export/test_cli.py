@@ -56,7 +56,7 @@ def test_shape_json_one_tau_is_object_several_a_list(capsys):
 def test_shape_summary_text(capsys):
     assert main(["shape", "--sigma", "1"]) == 0
     out = capsys.readouterr().out
-    assert "theta0 = 84.27" in out and "force balance error" in out
+    assert "theta0 = 84.27" in out and "force balance" in out and "relative" in out
 
 
 def test_shape_plot_writes_png(tmp_path, capsys):
