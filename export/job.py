@@ -34,7 +34,7 @@ from .plots import gore_png, profiles_png, tendon_load_png
 from .report import report_markdown
 from .svg import svg_text
 from .tables import ascent_table_csv, load_table_csv, load_tables_json, load_tables_markdown
-from .usd import usda_text
+from .usd import usd_bytes
 
 #: Stations of the dense design meridian the gores are cut from.
 GORE_STATIONS = 2001
@@ -181,12 +181,15 @@ def run_job(
         "gore_cutting_table.csv": cutting_table_text(gores).encode("utf-8"),
         "balloon.stl": stl_bytes(mesh),
         "balloon.glb": glb_bytes(mesh),
-        "balloon.usda": usda_text(design_m, n, frames, segments=n).encode("utf-8"),
+        "balloon.usda": b"",  # with balloon.usdc below, from one stage
+        "balloon.usdc": b"",
         "profiles.png": profiles_png(*_family(states)),
         "tendon_load.png": tendon_load_png(*_family(states)[:1], balloon.weight,
                                            balloon.length_scale, n, _family(states)[1]),
         "gore.png": gore_png(gores),
     }
+    products["balloon.usda"], products["balloon.usdc"] = usd_bytes(design_m, n, frames,
+                                                                    segments=n)
     products["report.md"] = report_markdown(summary, states, tables,
                                             list(products)).encode("utf-8")
     _make_folder(out)

@@ -23,6 +23,7 @@ FILE_NOTES: dict[str, str] = {
     "balloon.glb": "float shape, glTF binary, Y up (browsers, Blender)",
     "balloon.usda": "USD scene: envelope, gores, tendons, loads, ascent animation "
                     "(usdview, Blender, Omniverse)",
+    "balloon.usdc": "the same USD scene as a binary crate: a quarter of the size, loads faster",
     "profiles.png": "figure: float shape and ascent family",
     "tendon_load.png": "figure: tendon load along the meridian",
     "gore.png": "figure: gore outline",

@@ -42,8 +42,8 @@ from envelope.validate import check_int, check_real
 from .atomic import write_text
 from .mesh import MAX_SEGMENTS, check_mesh, gore_face_index, mesh_vertices, revolve
 
-__all__ = ["UsdError", "build_stage", "default_segments", "usda_text", "validate_stage",
-           "write_usd"]
+__all__ = ["UsdError", "build_stage", "default_segments", "usd_bytes", "usda_text",
+           "validate_stage", "write_usd"]
 
 ROOT = "/Balloon"
 ENVELOPE = ROOT + "/Envelope"
@@ -295,9 +295,31 @@ def usda_text(
     UsdError
         The validators report errors.
     """
+    return usd_bytes(design, n_gores, frames, **options)[0].decode("utf-8")
+
+
+def usd_bytes(
+    design: Meridian,
+    n_gores: int,
+    frames: Sequence[tuple[float, Meridian]] = (),
+    **options: float | int | None,
+) -> tuple[bytes, bytes]:
+    """The validated stage serialised twice: USDA text and USDC crate, as bytes.
+
+    The crate holds the same scene in about a quarter of the space and loads faster;
+    usd-core writes crates only to files, so it goes through a temporary file.
+    Parameters are those of :func:`build_stage`.
+    """
     # Keep the stage in a variable: its root layer expires with it.
     stage = _validated_stage(design, n_gores, frames, **options)
-    return stage.GetRootLayer().ExportToString()
+    layer = stage.GetRootLayer()
+    text = layer.ExportToString().encode("utf-8")
+    with tempfile.TemporaryDirectory() as tmp:
+        crate = os.path.join(tmp, "balloon.usdc")
+        if not layer.Export(crate):
+            raise BalloonError("usd-core could not write the USDC crate")
+        with open(crate, "rb") as fh:
+            return text, fh.read()
 
 
 def _validated_stage(design: Meridian, n_gores: int, frames: Sequence[tuple[float, Meridian]],

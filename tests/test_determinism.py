@@ -33,7 +33,7 @@ STEPS = 4
 
 #: Every kind of file the job writes, by suffix.
 KINDS = {"CSV": ".csv", "JSON": ".json", "DXF": ".dxf", "SVG": ".svg", "Markdown": ".md",
-         "USDA": ".usda", "STL": ".stl", "GLB": ".glb", "PNG": ".png"}
+         "USDA": ".usda", "USDC": ".usdc", "STL": ".stl", "GLB": ".glb", "PNG": ".png"}
 
 
 def _mission_file(folder: Path) -> Path:

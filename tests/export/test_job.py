@@ -74,6 +74,19 @@ def test_usd_animates_the_ascent_and_validates(job):
     assert np.allclose(at_float, default, atol=1e-4)
 
 
+def test_usdc_holds_the_same_scene(job):
+    out = job.files[0].parent
+    text = Usd.Stage.Open(str(out / "balloon.usda"))
+    crate = Usd.Stage.Open(str(out / "balloon.usdc"))
+    assert validate_stage(crate) == []
+    assert (out / "balloon.usdc").stat().st_size < (out / "balloon.usda").stat().st_size
+    a = UsdGeom.Mesh(text.GetDefaultPrim().GetChild("Envelope")).GetPointsAttr()
+    b = UsdGeom.Mesh(crate.GetDefaultPrim().GetChild("Envelope")).GetPointsAttr()
+    assert a.GetTimeSamples() == b.GetTimeSamples()
+    for t in a.GetTimeSamples()[::7]:
+        assert np.array_equal(np.array(a.Get(t)), np.array(b.Get(t)))
+
+
 def test_gore_files_read_back(job):
     out = job.files[0].parent
     doc = ezdxf.readfile(out / "gore.dxf")
