@@ -39,7 +39,7 @@ from envelope.errors import BalloonError, InputError
 from envelope.profile import Meridian
 from envelope.validate import check_int, check_real
 
-from .atomic import write_text
+from .atomic import write_bytes
 from .mesh import MAX_SEGMENTS, check_mesh, gore_face_index, mesh_vertices, revolve
 
 __all__ = ["UsdError", "build_stage", "default_segments", "usd_bytes", "usda_text",
@@ -358,23 +358,6 @@ def write_usd(
     suffix = path.suffix.lower()
     if suffix not in (".usda", ".usdc", ".usd"):
         raise InputError(f"USD file suffix {path.suffix!r} is not one of .usda, .usdc, .usd")
-    stage = _validated_stage(design, n_gores, frames, segments=segments,
-                             tendon_width=tendon_width, playback_seconds=playback_seconds)
-    layer = stage.GetRootLayer()
-    if suffix == ".usda":
-        return write_text(path, layer.ExportToString())
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".usdc", dir=path.parent)
-    os.close(fd)
-    try:
-        if not layer.Export(tmp):
-            raise BalloonError(f"usd-core could not write {tmp}")
-        with open(tmp, "rb+") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return path
+    text, crate = usd_bytes(design, n_gores, frames, segments=segments,
+                            tendon_width=tendon_width, playback_seconds=playback_seconds)
+    return write_bytes(path, text if suffix == ".usda" else crate)
