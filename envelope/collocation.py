@@ -10,6 +10,7 @@ Gauss-Legendre collocation of degree ``d`` is of order ``2d`` at the nodes.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.polynomial import legendre
@@ -115,19 +116,33 @@ class CollocationMesh:
         return self.intervals * (self.degree + 1) + 1
 
     def point_t(self) -> np.ndarray:
-        """``t`` of every state column, shape (n_points,)."""
+        """``t`` of every state column, shape (n_points,), read-only."""
+        return self._point_t
+
+    @cached_property
+    def _point_t(self) -> np.ndarray:
         t = self.breaks[:-1, None] + self.widths[:, None] * self.local[None, :]
-        return np.concatenate((t.ravel(), [1.0]))
+        return readonly(np.concatenate((t.ravel(), [1.0])))
 
     def gauss_columns(self) -> np.ndarray:
-        """Indices of the columns at Gauss points, shape (K*d,)."""
+        """Indices of the columns at Gauss points, shape (K*d,), read-only."""
+        return self._gauss_columns
+
+    @cached_property
+    def _gauss_columns(self) -> np.ndarray:
         d1 = self.degree + 1
         k = np.arange(self.intervals)[:, None] * d1
-        return (k + np.arange(1, d1)[None, :]).ravel()
+        cols = (k + np.arange(1, d1)[None, :]).ravel()
+        cols.setflags(write=False)
+        return cols
 
     def quadrature_weights(self) -> np.ndarray:
         """Weights on the Gauss columns integrating over ``t`` in [0, 1], shape (K*d,)."""
-        return (self.widths[:, None] * self.weights[None, :]).ravel()
+        return self._quadrature_weights
+
+    @cached_property
+    def _quadrature_weights(self) -> np.ndarray:
+        return readonly((self.widths[:, None] * self.weights[None, :]).ravel())
 
     def evaluate(self, values: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Evaluate the collocation polynomials at ``t``.

@@ -37,7 +37,7 @@ def initial_guess(mesh: CollocationMesh, sigma: float) -> np.ndarray:
     def profile(p: float) -> np.ndarray:
         return theta0 - (theta0 + math.pi / 2) * t**p
 
-    p = brentq(lambda p: _trapezoid(np.sin(profile(p))), 1.0, 20.0, xtol=1e-4)
+    p = _closing_exponent(theta0)
     theta = profile(p)
     r = _cumulative(np.sin(theta))
     z = _cumulative(np.cos(theta))
@@ -48,7 +48,10 @@ def initial_guess(mesh: CollocationMesh, sigma: float) -> np.ndarray:
     length = max(lam * area / v, 1.0 / v ** (1.0 / 3.0)) + 1.0 / v ** (1.0 / 3.0)
     for _ in range(30):
         f = v * length**3 - lam * area * length**2 - 1.0
-        length -= f / (3.0 * v * length**2 - 2.0 * lam * area * length)
+        step = f / (3.0 * v * length**2 - 2.0 * lam * area * length)
+        length -= step
+        if abs(step) < 1e-9 * length:
+            break
     q = BASE_VERTICAL_TENSION / math.cos(theta0) + lam * length**2 * _cumulative(
         r * np.cos(theta))
     tc = mesh.point_t()
@@ -59,6 +62,29 @@ def initial_guess(mesh: CollocationMesh, sigma: float) -> np.ndarray:
 
 _GUESS_T = np.linspace(0.0, 1.0, 101)
 _GUESS_H = float(_GUESS_T[1])
+_GUESS_LOG_T = np.log(np.where(_GUESS_T > 0.0, _GUESS_T, 1.0))
+
+
+def _closing_exponent(theta0: float) -> float:
+    """p such that the guessed profile closes on the axis: integral of sin(theta) = 0.
+
+    A few Newton steps from p = 1.5 (the integral is smooth and monotone in p);
+    Brent's method on [1, 20] if they do not settle.
+    """
+    c = theta0 + math.pi / 2
+    p = 1.5
+    for _ in range(8):
+        tp = _GUESS_T**p
+        theta = theta0 - c * tp
+        f = _trapezoid(np.sin(theta))
+        df = _trapezoid(np.cos(theta) * (-c * tp * _GUESS_LOG_T))
+        step = f / df if df != 0.0 else math.inf
+        p -= step
+        if not 1.0 <= p <= 20.0 or not math.isfinite(p):
+            break
+        if abs(step) < 1e-6:
+            return p
+    return brentq(lambda q: _trapezoid(np.sin(theta0 - c * _GUESS_T**q)), 1.0, 20.0, xtol=1e-6)
 
 
 # Trapezoid rules on the guess grid, in plain numpy: scipy's general versions
