@@ -197,6 +197,45 @@ def build_systems(spec: MeshSpec) -> Systems:
     )
 
 
+class _Buffered:
+    """A CasADi function called through its evaluation buffer.
+
+    Calling a CasADi function from Python converts every argument and result
+    and sets up working memory on each call: for a Newton solve on a few
+    hundred unknowns that cost about 0.3 ms, half the solve. The buffer keeps
+    numpy arrays bound to the function's inputs and outputs instead. Not
+    thread-safe (one buffer per function, as the solvers are).
+    """
+
+    def __init__(self, fn: ca.Function) -> None:
+        self.function = fn
+        self.buffer, self._trigger = fn.buffer()
+        self.args = [np.zeros(fn.nnz_in(i)) for i in range(fn.n_in())]
+        self.results = [np.zeros(fn.nnz_out(i)) for i in range(fn.n_out())]
+        for i, a in enumerate(self.args):
+            self.buffer.set_arg(i, memoryview(a))
+        for i, r in enumerate(self.results):
+            self.buffer.set_res(i, memoryview(r))
+
+    def __call__(self, *inputs: np.ndarray) -> list[np.ndarray]:
+        for a, x in zip(self.args, inputs, strict=True):
+            a[:] = x
+        self._trigger()
+        return self.results
+
+
+_BUFFERS: dict[int, _Buffered] = {}
+
+
+def _buffered(fn: ca.Function) -> _Buffered:
+    b = _BUFFERS.get(id(fn))
+    if b is None or b.function is not fn:
+        if len(_BUFFERS) > 64:  # systems rebuilt many times (tests): forget the old ones
+            _BUFFERS.clear()
+        b = _BUFFERS[id(fn)] = _Buffered(fn)
+    return b
+
+
 def solve(fn: ca.Function, residual: ca.Function, guess: np.ndarray,
           params: np.ndarray, tol: float = 1e-9) -> tuple[np.ndarray, bool, int, float]:
     """Run one Newton solve; return (solution, converged, iterations, max |residual|).
@@ -205,9 +244,9 @@ def solve(fn: ca.Function, residual: ca.Function, guess: np.ndarray,
     afresh at the solution, is finite and below ``tol`` (a non-finite entry
     of the solution makes it non-finite too).
     """
-    out = fn(guess, params)
-    stats = fn.stats()
-    res = float(residual(out, params))
-    sol = out.full().ravel()
+    newton = _buffered(fn)
+    sol = newton(guess, params)[0].copy()
+    stats = newton.buffer.stats()
+    res = float(_buffered(residual)(sol, params)[0][0])
     ok = bool(stats.get("success", False)) and math.isfinite(res) and res < tol
     return sol, ok, int(stats.get("iter_count", -1)), res
