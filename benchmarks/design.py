@@ -68,10 +68,12 @@ def run(repeat: int = 5, quick: bool = False, sigmas: tuple[float, ...] | None =
     env = environment()
     build = time_build()
     rows = []
-    for sigma in sigmas:
-        ours = time_call(lambda s=sigma: solve_design(s), repeat)
-        base = time_call(lambda s=sigma: design_baseline(s), baseline_repeat)
-        bvp = time_call(lambda s=sigma: design_bvp(s), baseline_repeat)
+    # Each method runs in its own loop over Sigma, so that neither runs on
+    # caches the other has just filled (interleaving slowed both by ~40 %).
+    ours_t = [time_call(lambda s=sigma: solve_design(s), repeat) for sigma in sigmas]
+    base_t = [time_call(lambda s=sigma: design_baseline(s), baseline_repeat) for sigma in sigmas]
+    bvp_t = [time_call(lambda s=sigma: design_bvp(s), baseline_repeat) for sigma in sigmas]
+    for sigma, ours, base, bvp in zip(sigmas, ours_t, base_t, bvp_t, strict=True):
         shape, shot = ours.result, base.result
         rows.append({
             "sigma": sigma,
