@@ -20,7 +20,7 @@ from .design import SIGMA_MAX, solve_design
 from .errors import InputError
 from .model import TWO_PI_CBRT
 from .profile import Meridian
-from .shape import AscentShape, DesignShape, Shape
+from .shape import DesignShape, Shape
 from .validate import check_real
 
 G0 = atmosphere.G0
@@ -313,5 +313,5 @@ def ascent_states(
     return tuple(AscentState(h, s, balloon) for h, s in zip(hs, shapes, strict=True))
 
 
-__all__ = ["AscentShape", "AscentState", "SizedBalloon", "ascent_states", "shape_factor",
+__all__ = ["AscentState", "SizedBalloon", "ascent_states", "shape_factor",
            "size_balloon"]
