@@ -17,8 +17,10 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from .collocation import CollocationMesh
 from .errors import ConvergenceError, InputError
 from .model import N_STATES, is_natural
+from .phased import PhasedMeshSpec, PhasedSystems, layout_for, phase_bounds, weight_parameters
 from .shape import AscentShape, DesignShape, SolverDiagnostics
 from .system import ASCENT_MESH, MeshSpec, Systems, solve
 from .validate import check_real
@@ -104,11 +106,18 @@ class _BranchWalker:
 
     def __init__(self, design: DesignShape, mesh: MeshSpec) -> None:
         self.design = design
-        self.mesh_spec = mesh
-        self.systems: Systems = mesh.systems()
-        m = self.systems.mesh
+        # With caps or tapes: the mesh graded like ``mesh`` in each phase between
+        # cap edges (fixed material points here); the weight parameters follow r_d.
+        self.mesh_spec: MeshSpec | PhasedMeshSpec = mesh
+        self.weight_params = np.zeros(0)
+        if not design.weight.is_uniform:
+            bounds = phase_bounds(design.weight, design.length)
+            self.mesh_spec = PhasedMeshSpec(layout_for(mesh, bounds), tuple(bounds.tolist()))
+            self.weight_params = weight_parameters(design.weight)
+        self.systems: Systems | PhasedSystems = self.mesh_spec.systems()
+        m = self.mesh_spec.mesh()
         self.ns = N_STATES * m.n_points
-        x0 = _design_on(design, self.systems)
+        x0 = _design_on(design, self.systems, m, self.weight_params)
         # r_d at every column; its Gauss columns enter the equations.
         self.design_radius = x0[2]
         self.r_d = x0[2, m.gauss_columns()]
@@ -201,7 +210,8 @@ class _BranchWalker:
         secant = self._secant()
         tangent = np.array([-1.0, 0.0]) if secant is None else secant
         params = np.concatenate((
-            [self.design.lam, self.design.length], self.r_d, self.point[self.ns:],
+            [self.design.lam, self.design.length], self.r_d, self.weight_params,
+            self.point[self.ns:],
             [tangent[0] / self.design.length, tangent[1]], [self.step]))
         sol, ok, iters, res = solve(self.systems.arclength, self.systems.arclength_residual,
                                     self._predict(self.step), params, tol=1e-6)
@@ -221,7 +231,8 @@ class _BranchWalker:
     def _fixed_tau(self, log_tau: float) -> tuple[np.ndarray, bool, int, float]:
         """Newton at fixed tau from the branch's prediction there."""
         guess = self._predict_at(log_tau)
-        params = np.concatenate(([self.design.lam, log_tau, self.design.length], self.r_d))
+        params = np.concatenate(([self.design.lam, log_tau, self.design.length], self.r_d,
+                                 self.weight_params))
         v = np.concatenate((guess[:self.ns], [guess[self.ns]]))
         sol, ok, iters, res = solve(self.systems.ascent, self.systems.ascent_residual, v, params)
         self.steps += 1
@@ -275,10 +286,12 @@ class _BranchWalker:
                                  seconds=time.perf_counter() - start)
         return AscentShape.converged(
             diag, sigma=self.design.sigma, tau=tau, a=float(a), length=self.design.length,
-            mesh_spec=self.mesh_spec, states=x, design_radius=self.design_radius)
+            mesh_spec=self.mesh_spec, states=x, design_radius=self.design_radius,
+            weight=self.design.weight)
 
 
-def _design_on(design: DesignShape, systems: Systems) -> np.ndarray:
+def _design_on(design: DesignShape, systems: Systems | PhasedSystems, mesh: CollocationMesh,
+               weight_params: np.ndarray) -> np.ndarray:
     """The design shape re-solved on the ascent mesh, shape (4, n_points).
 
     Starting from the design's polynomials evaluated on this mesh, Newton
@@ -287,11 +300,10 @@ def _design_on(design: DesignShape, systems: Systems) -> np.ndarray:
     a solution on the same mesh, with no interpolation error, and the branch
     starts exactly on the discrete design point.
     """
-    mesh = systems.mesh
     p = design.sample(mesh.point_t() * design.length)
     guess = np.concatenate((np.vstack((p.theta, p.Q, p.r, p.z)).T.ravel(), [design.length]))
     sol, ok, iters, res = solve(systems.design, systems.design_residual, guess,
-                                np.array([design.lam]))
+                                np.concatenate(([design.lam], weight_params)))
     if not ok:
         raise ConvergenceError(
             f"design shape for sigma = {design.sigma:g} did not converge on the ascent mesh",

@@ -10,11 +10,14 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .collocation import CollocationMesh
-from .errors import ConvergenceError
+from .design_phased import solve_phased_design
+from .errors import ConvergenceError, InputError
 from .model import BASE_VERTICAL_TENSION, N_STATES, is_natural, lam_from_sigma
+from .phased import PhaseLayout
 from .shape import DesignShape, SolverDiagnostics
 from .system import DESIGN_MESH, START_MESH, MeshSpec, Systems, solve
 from .validate import check_real
+from .weight import WeightModel
 
 #: Largest Sigma accepted. The solver reaches Sigma = 4 with the default mesh;
 #: beyond that theta0 is within 0.1 degree of 90 and the shape is the elastica.
@@ -108,7 +111,8 @@ def _is_physical(x: np.ndarray) -> bool:
     return is_natural(x, 0.0, -1e-10)
 
 
-def solve_design(sigma: float, *, mesh: MeshSpec = DESIGN_MESH) -> DesignShape:
+def solve_design(sigma: float, *, mesh: MeshSpec | PhaseLayout = DESIGN_MESH,
+                 weight: WeightModel | None = None) -> DesignShape:
     """Solve the fully inflated natural shape for shape factor Sigma.
 
     Parameters
@@ -116,8 +120,13 @@ def solve_design(sigma: float, *, mesh: MeshSpec = DESIGN_MESH) -> DesignShape:
     sigma : float
         Smalley's shape factor, ``Sigma = (2*pi)**(1/3) * w / (b_d * lambda)``,
         in [0, SIGMA_MAX].
-    mesh : MeshSpec
+    mesh : MeshSpec or PhaseLayout
         Collocation mesh; the default reaches about 1e-10 in theta0 and l.
+        With caps or tapes each phase between cap edges is graded like it
+        (or a :class:`~envelope.phased.PhaseLayout`, used as given).
+    weight : WeightModel, optional
+        Caps and load tapes (SPEC section 10); None or uniform is the plain
+        film, solved exactly as without it.
 
     Returns
     -------
@@ -127,6 +136,7 @@ def solve_design(sigma: float, *, mesh: MeshSpec = DESIGN_MESH) -> DesignShape:
     ------
     InputError
         Sigma outside [0, SIGMA_MAX] or not a finite number.
+        With caps: the longest cap as long as the meridian or longer.
     ConvergenceError
         Newton did not converge, also after continuation in Sigma from 0.
 
@@ -138,6 +148,10 @@ def solve_design(sigma: float, *, mesh: MeshSpec = DESIGN_MESH) -> DesignShape:
     :func:`initial_guess` on ``mesh`` itself, and then continues in Sigma.
     """
     sigma = check_real("sigma", sigma, 0.0, SIGMA_MAX)
+    if weight is not None and not weight.is_uniform:
+        return solve_phased_design(sigma, weight, mesh)
+    if not isinstance(mesh, MeshSpec):
+        raise InputError("a phase layout needs caps or tapes (a weight model)")
     start = time.perf_counter()
     systems = mesh.systems()
     guess, start_iters = _start(mesh, systems, sigma)

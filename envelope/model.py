@@ -42,6 +42,8 @@ def shape_rhs(
     a: Any,
     r_d: Any,
     xp: Any,
+    ratio: Any = 1.0,
+    kappa: Any = 0.0,
 ) -> tuple[Any, Any, Any, Any]:
     """Derivatives of ``(theta, Q, r, z)`` with respect to the arc length ``s``.
 
@@ -61,6 +63,11 @@ def shape_rhs(
         the design shape): the film weight per unit arc is ``Lam * r_d``.
     xp : module
         ``numpy`` or ``casadi``, supplying ``sin`` and ``cos``.
+    ratio : same kind as ``r`` or float
+        Areal weight of the envelope there over the gore film's, ``w(s)/w_0``
+        (1 without caps; SPEC section 10).
+    kappa : float
+        Load tapes' weight per unit arc over ``2*pi*w_0*lambda`` (0 without tapes).
 
     Returns
     -------
@@ -69,14 +76,22 @@ def shape_rhs(
 
     Notes
     -----
+    The film weight per unit arc is ``Lam*omega`` with
+    ``omega = r_d*ratio + kappa``; for the plain film (``ratio = 1``,
+    ``kappa = 0`` as Python numbers) ``omega`` is ``r_d`` itself, so the
+    uniform equations are built exactly as before.
+
     The ``1/Q`` form is used everywhere: ``Q`` stays positive along the whole
     meridian, so it is regular at the apex where the vertical tension
     ``M = Q*cos(theta)`` vanishes.
     """
     sin_t = xp.sin(theta)
     cos_t = xp.cos(theta)
-    dtheta = -(tau * (z + a) * r + lam * r_d * sin_t) / q
-    dq = lam * r_d * cos_t
+    plain = isinstance(ratio, float) and isinstance(kappa, float) and ratio == 1.0 \
+        and kappa == 0.0
+    omega = r_d if plain else r_d * ratio + kappa
+    dtheta = -(tau * (z + a) * r + lam * omega * sin_t) / q
+    dq = lam * omega * cos_t
     return dtheta, dq, sin_t, cos_t
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from typing import Any, Self
+from typing import TYPE_CHECKING, Any, Self
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -15,6 +15,10 @@ from .errors import InputError
 from .model import lam_from_sigma
 from .profile import Meridian, readonly
 from .system import MeshSpec
+from .weight import UNIFORM, WeightModel
+
+if TYPE_CHECKING:
+    from .phased import PhasedMeshSpec
 
 
 @dataclass(frozen=True)
@@ -97,24 +101,28 @@ class Shape:
         Height of the base above the zero-pressure level (<= 0).
     length : float
         Meridian length l.
-    mesh_spec : MeshSpec
-        The collocation mesh of the normalised arc ``s / l`` (see :attr:`mesh`).
+    mesh_spec : MeshSpec or PhasedMeshSpec
+        The collocation mesh of the normalised arc ``s / l`` (see :attr:`mesh`);
+        phased (an interval boundary on every cap edge) with caps or tapes.
     states : ndarray, shape (4, mesh.n_points)
         theta, Q, r, z at the mesh's state columns.
     design_radius : ndarray, shape (mesh.n_points,)
         Design radius r_d at the same columns (equal to ``states[2]`` for a
         design shape).
     diagnostics : SolverDiagnostics
+    weight : WeightModel
+        Caps and load tapes (SPEC section 10); the plain gore film by default.
     """
 
     sigma: float
     tau: float
     a: float
     length: float
-    mesh_spec: MeshSpec = field(repr=False)
+    mesh_spec: MeshSpec | PhasedMeshSpec = field(repr=False)
     states: np.ndarray = field(repr=False)
     design_radius: np.ndarray = field(repr=False)
     diagnostics: SolverDiagnostics = field(repr=False)
+    weight: WeightModel = field(default=UNIFORM, repr=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "states", readonly(self.states))
@@ -189,10 +197,35 @@ class Shape:
         x, w = self._gauss()
         return float(np.dot(w, math.pi * x[2] ** 2 * np.cos(x[0])))
 
+    @cached_property
+    def weighted_area(self) -> float:
+        """``A_w = 2*pi*integral(omega ds)``: the envelope weight in units of ``Lam`` (section 10).
+
+        ``A_design`` for the plain film. The cap edges are mesh breaks, so the
+        Gauss rule integrates each phase's smooth integrand.
+        """
+        if self.weight.is_uniform:
+            return self.design_area
+        cols = self.mesh.gauss_columns()
+        _, w = self._gauss()
+        ratio = self.weight.ratio_at(self.s[cols], self.length)
+        omega = self.design_radius[cols] * ratio + self.weight.kappa
+        return float(np.dot(w, 2.0 * math.pi * omega))
+
+    def design_area_above(self, s_from: float) -> float:
+        """``integral 2*pi*r_d ds`` from ``s_from`` to the apex (a cap's area).
+
+        Exact to the quadrature when ``s_from`` is a mesh break (a cap edge).
+        """
+        cols = self.mesh.gauss_columns()
+        _, w = self._gauss()
+        inside = self.s[cols] >= s_from
+        return float(np.dot(w[inside], 2.0 * math.pi * self.design_radius[cols][inside]))
+
     @property
     def force_balance_error(self) -> float:
-        """``tau*V - (1 + Lam*A_design)``; zero for an exact solution."""
-        return self.tau * self.volume - (1.0 + self.lam * self.design_area)
+        """``tau*V - (1 + Lam*A_w)``; zero for an exact solution."""
+        return self.tau * self.volume - (1.0 + self.lam * self.weighted_area)
 
     def row_maximum(self, row: int, points: int) -> tuple[float, float, float, float]:
         """Largest value of state ``row`` on the solution polynomials.

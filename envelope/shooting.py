@@ -7,7 +7,12 @@ finds the unknowns with scipy's root finders instead of CasADi's Newton:
 - design shape: a bracketed root (Brent) on theta0 of the radius where the
   tangent reaches -pi/2 (that point fixes the length);
 - ascent shape: a root in (theta0, a) of the apex conditions, integrating the
-  design shape alongside so that r_d(s) comes from this method too.
+  design shape alongside so that r_d(s) comes from this method too;
+- with caps and load tapes (SPEC section 10): the design shape by a root in
+  (theta0, l) of the apex conditions, integrated segment by segment between
+  the cap edges ``s = l - c_k`` (the right-hand side jumps there), and
+  started from the plain film's shooting solution, the caps' weight brought
+  in by continuation; the ascent shape as above, segment by segment.
 
 Single shooting is well conditioned for the design shape and for ascent
 shapes below about tau = 3 (theta0 falls like exp(-c*sqrt(tau)) beyond).
@@ -25,6 +30,7 @@ from scipy.optimize import brentq, root
 from .errors import ConvergenceError
 from .model import BASE_VERTICAL_TENSION, lam_from_sigma, shape_rhs
 from .validate import check_real
+from .weight import UNIFORM, WeightModel
 
 _RTOL = 1e-12
 _ATOL = 1e-14
@@ -134,8 +140,78 @@ def shoot_design(sigma: float) -> ShootingResult:
                           float(y[4]), float(y[5]))
 
 
+def _segments(weight: WeightModel, length: float) -> list[tuple[float, float, float]]:
+    """(s_start, s_end, w/w_0) of each segment between cap edges, base first."""
+    bounds = [0.0, *(length - e for e in weight.edges), length]
+    return [(bounds[p], bounds[p + 1], ratio) for p, ratio in enumerate(weight.phase_ratios)]
+
+
+def _integrate_segments(rhs, y0: list[float], weight: WeightModel, length: float,
+                        *args: float) -> np.ndarray:
+    """Integrate ``rhs(s, y, ratio, *args)`` from 0 to ``length``, restarting at each edge."""
+    y = np.asarray(y0, dtype=float)
+    for s0, s1, ratio in _segments(weight, length):
+        sol = solve_ivp(rhs, (s0, s1), y, method="DOP853", rtol=_RTOL, atol=_ATOL,
+                        args=(ratio, *args))
+        if sol.status != 0:
+            raise ConvergenceError(f"shooting integration failed: {sol.message}")
+        y = sol.y[:, -1]
+    return y
+
+
+def shoot_design_weighted(sigma: float, weight: WeightModel,
+                          guess: tuple[float, float] | None = None) -> ShootingResult:
+    """Design shape with caps and tapes by shooting on (theta0, l).
+
+    Parameters
+    ----------
+    sigma : float
+        Shape factor of the gore film, in [0, 4].
+    weight : WeightModel
+        Caps and load tapes.
+    guess : (float, float), optional
+        Starting theta0 (rad) and l. By default the plain film's shooting
+        solution, with the weight of caps and tapes raised from 0 in steps,
+        each solve starting from the last: nothing from the collocation.
+    """
+    sigma = check_real("sigma", sigma, 0.0, 4.0)
+    lam = lam_from_sigma(sigma)
+
+    def rhs(_s: float, y: np.ndarray, ratio: float, kappa: float) -> np.ndarray:
+        th, q, r, z = y[:4]
+        d = shape_rhs(th, q, r, z, lam=lam, tau=1.0, a=0.0, r_d=r, xp=np, ratio=ratio,
+                      kappa=kappa)
+        return np.array([*d, 2.0 * math.pi * r, math.pi * r * r * math.cos(th)])
+
+    def solve_at(w: WeightModel, x0: np.ndarray) -> np.ndarray:
+        def residual(x: np.ndarray) -> np.ndarray:
+            if x[1] <= w.longest_cap:
+                return np.array([1e3, 1e3]) * (1.0 + w.longest_cap - x[1])
+            y = _integrate_segments(lambda s, y, ratio: rhs(s, y, ratio, w.kappa),
+                                    _base_state(x[0]) + [0.0, 0.0], w, x[1])
+            return np.array([y[0] + math.pi / 2, y[2]])
+        sol = root(residual, x0, method="lm", options={"xtol": 1e-15, "ftol": 1e-15})
+        if not sol.success or np.max(np.abs(sol.fun)) > 1e-10:
+            raise ConvergenceError(f"design shooting with caps for sigma = {sigma:g} failed: "
+                                   f"{sol.message}", {"residual": sol.fun.tolist()})
+        return sol.x
+
+    if guess is not None:
+        x = solve_at(weight, np.asarray(guess, dtype=float))
+    else:
+        plain = shoot_design(sigma)
+        x = np.array([plain.theta0, max(plain.length, 1.05 * weight.longest_cap)])
+        for alpha in np.linspace(0.0, 1.0, 9)[1:]:
+            x = solve_at(weight.scaled(float(alpha)), x)
+    y = _integrate_segments(lambda s, y, ratio: rhs(s, y, ratio, weight.kappa),
+                            _base_state(x[0]) + [0.0, 0.0], weight, x[1])
+    return ShootingResult(sigma, 1.0, float(x[0]), float(x[1]), 0.0, tuple(y[:4]),
+                          float(y[4]), float(y[5]))
+
+
 def shoot_ascent(sigma: float, tau: float, guess: tuple[float, float],
-                 design: ShootingResult | None = None) -> ShootingResult:
+                 design: ShootingResult | None = None,
+                 weight: WeightModel = UNIFORM) -> ShootingResult:
     """Ascent shape by shooting on (theta0, a) with the design integrated alongside.
 
     Parameters
@@ -148,23 +224,28 @@ def shoot_ascent(sigma: float, tau: float, guess: tuple[float, float],
         Starting theta0 (rad) and a (e.g. the collocation answer).
     design : ShootingResult, optional
         The shooting design shape (computed if not given).
+    weight : WeightModel
+        Caps and load tapes, as the design's.
     """
     tau = check_real("tau", tau, 1.0, 3.0)
-    design = design or shoot_design(sigma)
+    if design is None:
+        design = shoot_design(sigma) if weight.is_uniform else shoot_design_weighted(
+            sigma, weight)
     lam = lam_from_sigma(sigma)
     length = design.length
+    kappa = weight.kappa
 
-    def rhs(_s: float, y: np.ndarray, a: float) -> np.ndarray:
+    def rhs(_s: float, y: np.ndarray, ratio: float, a: float) -> np.ndarray:
         th_d, q_d, r_d, z_d, th, q, r, z = y[:8]
-        dd = shape_rhs(th_d, q_d, r_d, z_d, lam=lam, tau=1.0, a=0.0, r_d=r_d, xp=np)
-        da = shape_rhs(th, q, r, z, lam=lam, tau=tau, a=a, r_d=r_d, xp=np)
+        dd = shape_rhs(th_d, q_d, r_d, z_d, lam=lam, tau=1.0, a=0.0, r_d=r_d, xp=np,
+                       ratio=ratio, kappa=kappa)
+        da = shape_rhs(th, q, r, z, lam=lam, tau=tau, a=a, r_d=r_d, xp=np, ratio=ratio,
+                       kappa=kappa)
         return np.array([*dd, *da, 2.0 * math.pi * r, math.pi * r * r * math.cos(th)])
 
     def integrate(x: np.ndarray):
         y0 = _base_state(design.theta0) + _base_state(x[0]) + [0.0, 0.0]
-        sol = solve_ivp(rhs, (0.0, length), y0, method="DOP853", rtol=_RTOL, atol=_ATOL,
-                        args=(x[1],))
-        return sol.y[:, -1]
+        return _integrate_segments(rhs, y0, weight, length, x[1])
 
     def residual(x: np.ndarray) -> np.ndarray:
         y = integrate(x)
