@@ -20,11 +20,6 @@ from .shape import DesignShape, SolverDiagnostics
 from .system import MeshSpec, solve
 from .weight import WeightModel
 
-#: Where the longest cap's edge is put, as a fraction of the plain film's
-#: meridian, when the cap is as long as that meridian or longer: the capped
-#: meridian may still be longer than the cap.
-_LONG_CAP_EDGE = 0.05
-
 
 def solve_phased_design(sigma: float, weight: WeightModel,
                         mesh: MeshSpec | PhaseLayout) -> DesignShape:
@@ -43,7 +38,8 @@ def solve_phased_design(sigma: float, weight: WeightModel,
     Raises
     ------
     InputError
-        The longest cap is as long as the solved meridian or longer.
+        The longest cap is as long as the meridian or longer: the plain film's
+        (where the continuation from the plain film starts) or the solved one.
     ConvergenceError
         Newton did not converge, also by continuation in the caps' weight.
     """
@@ -53,7 +49,9 @@ def solve_phased_design(sigma: float, weight: WeightModel,
     plain = solve_design(sigma, mesh=mesh if isinstance(mesh, MeshSpec) else _BASE)
     l_guess = plain.length
     if weight.longest_cap >= l_guess:
-        l_guess = weight.longest_cap / (1.0 - _LONG_CAP_EDGE)
+        # No phase below the cap: and a solve started beyond it may land on a
+        # far-off branch that no continuation from the plain film reaches.
+        _too_long(weight, l_guess)
     fixed = isinstance(mesh, PhaseLayout)
     layout = mesh if fixed else layout_for(mesh, phase_bounds(weight, l_guess))
     bounds = phase_bounds(weight, l_guess)
@@ -74,10 +72,8 @@ def solve_phased_design(sigma: float, weight: WeightModel,
             else:
                 ok = False
     length = float(sol[-1])
-    if weight.longest_cap >= length or (not ok and weight.longest_cap >= plain.length):
-        raise InputError(
-            f"cap length = {weight.longest_cap:.6g} is out of range; allowed (0, l) with the "
-            f"meridian length l = {length if ok else plain.length:.6g} (units of lambda)")
+    if ok and weight.longest_cap >= length:
+        _too_long(weight, length)
     if not ok:
         raise ConvergenceError(
             f"design shape for sigma = {sigma:g} with caps and tapes did not converge",
@@ -88,6 +84,19 @@ def solve_phased_design(sigma: float, weight: WeightModel,
                              continuation_steps=steps, seconds=time.perf_counter() - start)
     return DesignShape.converged(diag, sigma=sigma, tau=1.0, a=0.0, length=length,
                                  mesh_spec=spec, states=x, design_radius=x[2], weight=weight)
+
+
+class CapTooLongError(InputError):
+    """The longest cap reaches the base: ``length`` is the meridian it must stay below."""
+
+    def __init__(self, message: str, length: float) -> None:
+        super().__init__(message)
+        self.length = length
+
+
+def _too_long(weight: WeightModel, length: float) -> None:
+    raise CapTooLongError(f"cap length = {weight.longest_cap:.6g} is out of range; allowed "
+                          f"(0, {length:.6g}) (the meridian length, units of lambda)", length)
 
 
 #: The base mesh behind a phase layout given directly (only its plain start shape).

@@ -16,7 +16,9 @@ import numpy as np
 
 from . import atmosphere
 from .ascent import solve_ascent_series
+from .build import EnvelopeBuild
 from .design import SIGMA_MAX, solve_design
+from .design_phased import CapTooLongError
 from .errors import InputError
 from .model import TWO_PI_CBRT
 from .profile import Meridian
@@ -52,7 +54,8 @@ class SizedBalloon:
     payload_mass : float
         kg.
     areal_density : float
-        kg/m^2, averaged film + load tapes + caps.
+        kg/m^2: the gore film's with ``build``; without it, averaged film +
+        load tapes + caps.
     specific_buoyancy : float
         b_d at float, N/m^3.
     float_altitude : float or None
@@ -63,6 +66,9 @@ class SizedBalloon:
         Gas superheat at float, K.
     design : DesignShape
         The nondimensional design shape.
+    build : EnvelopeBuild or None
+        Caps, load tapes and film properties (SPEC section 10); None for a
+        plain film described by its averaged areal density only.
     """
 
     payload_mass: float
@@ -72,6 +78,7 @@ class SizedBalloon:
     gas: str
     superheat: float
     design: DesignShape = field(repr=False)
+    build: EnvelopeBuild | None = field(default=None, repr=False)
 
     @property
     def weight(self) -> float:
@@ -114,12 +121,46 @@ class SizedBalloon:
 
     @property
     def film_mass(self) -> float:
-        """Envelope mass, areal density times surface area, kg."""
+        """Gore film mass, areal density times surface area, kg (all of it without caps, tapes)."""
         return self.areal_density * self.area
 
     @property
+    def cap_masses(self) -> tuple[float, ...]:
+        """Mass of each cap, kg: its areal density times the design area it covers."""
+        if self.build is None:
+            return ()
+        d, lam_m = self.design, self.length_scale
+        return tuple(rho * d.design_area_above(d.length - c / lam_m) * lam_m**2
+                     for c, rho in self.build.caps)
+
+    @property
+    def cap_mass(self) -> float:
+        """All caps, kg."""
+        return float(sum(self.cap_masses))
+
+    @property
+    def tape_mass(self) -> float:
+        """All load tapes, kg: N times the meridian length times the linear density."""
+        b = self.build
+        if b is None or not b.has_tapes:
+            return 0.0
+        return b.n_tapes * self.meridian_length * b.tape_linear_density
+
+    @property
+    def envelope_mass(self) -> float:
+        """Gore film, caps and tapes, kg: gross lift balances payload plus this."""
+        return self.film_mass + self.cap_mass + self.tape_mass
+
+    @property
+    def film_thickness(self) -> float:
+        """Gore film thickness, m (areal density over film density; NaN without a build)."""
+        if self.build is None:
+            return math.nan
+        return self.areal_density / self.build.film_density
+
+    @property
     def gross_lift(self) -> float:
-        """Gross lift at float, b_d*V, N (payload plus film weight, by force balance)."""
+        """Gross lift at float, b_d*V, N (payload plus envelope weight, by force balance)."""
         return self.specific_buoyancy * self.volume
 
     @property
@@ -166,6 +207,7 @@ def size_balloon(
     gas: str = "helium",
     superheat: float = 0.0,
     specific_buoyancy: float | None = None,
+    build: EnvelopeBuild | None = None,
 ) -> SizedBalloon:
     """Size the natural-shape balloon for a payload, a film and a float condition.
 
@@ -184,6 +226,10 @@ def size_balloon(
         Gas temperature above ambient at float, K.
     specific_buoyancy : float, optional
         b_d at float, N/m^3; overrides the atmosphere value.
+    build : EnvelopeBuild, optional
+        Caps and load tapes (SPEC section 10): ``areal_density`` is then the
+        gore film's, Sigma that film's, and the shape carries the weight of
+        caps and tapes where they lie.
 
     Raises
     ------
@@ -214,7 +260,29 @@ def size_balloon(
             f"Sigma = {sigma:.4g} (from payload {m:g} kg, areal density {rho_a:g} kg/m^2, "
             f"b_d = {b:.4g} N/m^3) is out of range; allowed [0, {SIGMA_MAX:g}]: the film is "
             "too heavy for this payload")
-    return SizedBalloon(m, rho_a, b, float_altitude, gas, float(superheat), solve_design(sigma))
+    if build is not None and not isinstance(build, EnvelopeBuild):
+        raise InputError(f"build must be an EnvelopeBuild, got {type(build).__name__}")
+    design = _solve_built(sigma, m, rho_a, b, build)
+    return SizedBalloon(m, rho_a, b, float_altitude, gas, float(superheat), design, build)
+
+
+def _solve_built(sigma: float, mass: float, areal_density: float, b_d: float,
+                 build: EnvelopeBuild | None) -> DesignShape:
+    """The design shape, with the caps and tapes of ``build`` where they lie."""
+    if build is None:
+        return solve_design(sigma)
+    lam_m = (mass * G0 / b_d) ** (1.0 / 3.0)
+    weight = build.weight_model(areal_density, lam_m)
+    try:
+        return solve_design(sigma, weight=weight)
+    except CapTooLongError as exc:
+        # The longest cap reaches the base: name it as the mission does, with the
+        # meridian length it must stay below.
+        i = max(range(len(build.caps)), key=lambda k: build.caps[k][0])
+        length = exc.length * lam_m
+        raise InputError(
+            f"caps[{i}].length = {build.caps[i][0]:g} m is out of range; allowed (0, "
+            f"{length:.6g}) m, the meridian length: a cap cannot reach the base") from None
 
 
 @dataclass(frozen=True)

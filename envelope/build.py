@@ -1,0 +1,109 @@
+"""The envelope as built, in SI: caps, load tapes, film density and strength (SPEC section 10).
+
+:class:`EnvelopeBuild` is what a mission says about the envelope beyond the
+gore film's areal density; :meth:`EnvelopeBuild.weight_model` turns it into
+the solvers' nondimensional :class:`~envelope.weight.WeightModel`. Error
+messages name each value as the mission file does (``caps[1].length``,
+``tapes.strength``, ...).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError
+from .validate import check_int, check_real
+from .weight import WeightModel
+
+#: Density of polyethylene film, kg/m^3: thickness = areal density / density.
+POLYETHYLENE_DENSITY = 920.0
+
+
+@dataclass(frozen=True)
+class EnvelopeBuild:
+    """Caps, load tapes and film properties of an envelope.
+
+    Attributes
+    ----------
+    caps : tuple of (float, float)
+        ``(length, areal_density)`` of each cap: m along the meridian from the
+        apex (> 0) and kg/m^2 (> 0), in the mission's order.
+    tape_linear_density : float or None
+        kg/m of one load tape (> 0); None without tapes.
+    tape_strength : float or None
+        Breaking strength of one tape, N (> 0); None if not given.
+    n_tapes : int or None
+        Number of tapes N, one per gore seam (>= 3); needed with tapes.
+    film_density : float
+        kg/m^3 (> 0), for the film thickness; polyethylene by default.
+    film_strength : float or None
+        Allowable film stress, Pa (> 0), for the film margin; None if not given.
+    """
+
+    caps: tuple[tuple[float, float], ...] = ()
+    tape_linear_density: float | None = None
+    tape_strength: float | None = None
+    n_tapes: int | None = None
+    film_density: float = POLYETHYLENE_DENSITY
+    film_strength: float | None = None
+
+    def __post_init__(self) -> None:
+        caps = []
+        for i, cap in enumerate(self.caps):
+            length, rho = cap
+            caps.append((
+                check_real(f"caps[{i}].length", length, 0.0, math.inf, low_open=True, unit="m"),
+                check_real(f"caps[{i}].areal_density", rho, 0.0, math.inf, low_open=True,
+                           unit="kg/m^2")))
+        object.__setattr__(self, "caps", tuple(caps))
+        for name, key, unit in (("tape_linear_density", "tapes.linear_density", "kg/m"),
+                                ("tape_strength", "tapes.strength", "N"),
+                                ("film_strength", "envelope.film_strength", "Pa")):
+            v = getattr(self, name)
+            if v is not None:
+                object.__setattr__(self, name, check_real(key, v, 0.0, math.inf,
+                                                          low_open=True, unit=unit))
+        object.__setattr__(self, "film_density", check_real(
+            "envelope.film_density", self.film_density, 0.0, math.inf, low_open=True,
+            unit="kg/m^3"))
+        if self.n_tapes is not None:
+            object.__setattr__(self, "n_tapes", check_int("gores.count", self.n_tapes, 3))
+        elif self.tape_linear_density is not None:
+            raise InputError("gores.count is needed with tapes (one tape per gore seam); "
+                             "allowed range [3, inf)")
+
+    @property
+    def has_tapes(self) -> bool:
+        return self.tape_linear_density is not None
+
+    def weight_model(self, areal_density: float, length_scale: float) -> WeightModel:
+        """The nondimensional weight distribution for the gore film and ``lambda``.
+
+        Parameters
+        ----------
+        areal_density : float
+            The gore film's, kg/m^2 (> 0).
+        length_scale : float
+            lambda, m.
+        """
+        caps = tuple((c / length_scale, rho / areal_density) for c, rho in self.caps)
+        kappa = 0.0
+        if self.has_tapes:
+            kappa = self.n_tapes * self.tape_linear_density / (
+                2.0 * math.pi * areal_density * length_scale)
+        return WeightModel(caps, kappa)
+
+    def thickness(self, areal_density: float, s: np.ndarray, length: float) -> np.ndarray:
+        """Film thickness at arc lengths ``s`` (m) of a meridian ``length`` m long, m.
+
+        The gore film plus every cap that lies there (``s >= length - c_k``),
+        all of density :attr:`film_density`.
+        """
+        s = np.asarray(s, dtype=float)
+        rho = np.full_like(s, areal_density)
+        for c, rho_k in self.caps:
+            rho = rho + rho_k * (s >= length - c)
+        return rho / self.film_density
