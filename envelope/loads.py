@@ -16,6 +16,10 @@ to the apex (s = l), and its summary figures. With the payload weight ``L``,
 By the base boundary condition ``Q*cos(theta0) = 1/(2*pi)`` the vertical
 force of all tendons at the base, ``N * load * cos(theta0)``, is the payload
 weight; the table reports it as a check.
+
+With an envelope build (caps, tapes; SPEC section 10) the table adds the
+tape safety factor, the film stress resultant, thickness, stress and margin
+by station (:mod:`envelope.stress`), and their critical values.
 """
 
 from __future__ import annotations
@@ -32,10 +36,21 @@ from .errors import InputError
 from .profile import readonly
 from .shape import Shape
 from .sizing import AscentState, SizedBalloon
+from .stress import build_fields
 from .validate import check_int, check_real
 
 #: Per-station columns of a :class:`LoadTable`, in table order.
 COLUMN_FIELDS = ("s", "r", "z", "theta_deg", "Q", "tendon_load", "pressure", "gore_width")
+
+#: Per-station columns of the envelope as built, present with a build only:
+#: the first with a tape strength, the last with a film strength.
+BUILD_FIELDS = ("tape_safety_factor", "film_stress_resultant", "film_thickness", "film_stress",
+                "film_margin")
+
+#: Scalars of the envelope as built (None, and left out of the summary, when not given).
+_BUILD_SCALARS = ("envelope_weight", "tape_strength", "min_tape_safety_factor",
+                  "s_at_min_tape_safety_factor", "film_strength", "max_film_stress",
+                  "s_at_max_film_stress", "min_film_margin")
 
 #: Dense samples of the arc used to locate the largest tendon load before refining.
 _SEARCH_POINTS = 2001
@@ -104,6 +119,26 @@ class LoadTable:
         constant (Sigma = 0) the location is not meaningful.
     base_vertical_force : float
         ``N * tendon_load_base * cos(theta0)``, N: the payload weight.
+    tape_safety_factor : ndarray or None
+        Tape strength over ``tendon_load`` (with a tape strength).
+    film_stress_resultant : ndarray or None
+        ``Q*L/r``, N/m, NaN where r is not above the fitting radius (with a build).
+    film_thickness : ndarray or None
+        Gore film plus the caps that lie there, m (with a build).
+    film_stress : ndarray or None
+        ``film_stress_resultant / film_thickness``, Pa, NaN where undefined.
+    film_margin : ndarray or None
+        Film strength over ``film_stress`` (with a film strength), NaN where undefined.
+    envelope_weight : float or None
+        Gore film, caps and tapes, N (with a build): ``gross_lift - payload_weight``.
+    tape_strength, min_tape_safety_factor, s_at_min_tape_safety_factor : float or None
+        N; the smallest tape safety factor (at the largest tendon load) and its arc length, m.
+    film_strength : float or None
+        Pa.
+    max_film_stress, s_at_max_film_stress : float or None
+        Largest film stress along the meridian (dense search, refined), Pa, and its arc length, m.
+    min_film_margin : float or None
+        ``film_strength / max_film_stress``.
     """
 
     altitude: float | None
@@ -140,10 +175,25 @@ class LoadTable:
     s_at_max: float
     z_at_max: float
     base_vertical_force: float
+    tape_safety_factor: np.ndarray | None = None
+    film_stress_resultant: np.ndarray | None = None
+    film_thickness: np.ndarray | None = None
+    film_stress: np.ndarray | None = None
+    film_margin: np.ndarray | None = None
+    envelope_weight: float | None = None
+    tape_strength: float | None = None
+    min_tape_safety_factor: float | None = None
+    s_at_min_tape_safety_factor: float | None = None
+    film_strength: float | None = None
+    max_film_stress: float | None = None
+    s_at_max_film_stress: float | None = None
+    min_film_margin: float | None = None
 
     def __post_init__(self) -> None:
         n = np.shape(self.s)
-        for name in COLUMN_FIELDS:
+        for name in COLUMN_FIELDS + BUILD_FIELDS:
+            if name in BUILD_FIELDS and getattr(self, name) is None:
+                continue
             arr = readonly(getattr(self, name))
             if arr.ndim != 1 or arr.shape != n:
                 raise InputError(f"LoadTable.{name} must be 1-D of shape {n}, got {arr.shape}")
@@ -167,17 +217,24 @@ class LoadTable:
         """
         return self.n_tendons * self.tendon_load_apex
 
+    @property
+    def column_fields(self) -> tuple[str, ...]:
+        """Names of the per-station columns this table has, in table order."""
+        return COLUMN_FIELDS + tuple(f for f in BUILD_FIELDS if getattr(self, f) is not None)
+
     def columns(self) -> dict[str, np.ndarray]:
         """The per-station arrays by field name, in table order."""
-        return {name: getattr(self, name) for name in COLUMN_FIELDS}
+        return {name: getattr(self, name) for name in self.column_fields}
 
     def summary(self) -> dict[str, Any]:
         """Every scalar, in a fixed order, keys with units (plain Python numbers)."""
         out: dict[str, Any] = {}
         for f in fields(self):
-            if f.name in COLUMN_FIELDS:
+            if f.name in COLUMN_FIELDS or f.name in BUILD_FIELDS:
                 continue
             v = getattr(self, f.name)
+            if f.name in _BUILD_SCALARS and v is None:
+                continue
             plain = v if v is None or isinstance(v, int) else float(v)
             out[_SUMMARY_KEYS.get(f.name, f.name)] = plain
         out["apex_tension_total_N"] = float(self.apex_tension_total)
@@ -191,7 +248,9 @@ _UNITS = {"altitude": "m", "payload_weight": "N", "length_scale": "m",
           "height": "m", "diameter": "m", "cross_section": "m2", "volume": "m3", "area": "m2",
           "design_area": "m2", "gross_lift": "N", "film_weight": "N", "apex_pressure": "Pa",
           "tendon_load_base": "N", "tendon_load_apex": "N", "tendon_load_max": "N",
-          "s_at_max": "m", "z_at_max": "m", "base_vertical_force": "N"}
+          "s_at_max": "m", "z_at_max": "m", "base_vertical_force": "N",
+          "envelope_weight": "N", "tape_strength": "N", "s_at_min_tape_safety_factor": "m",
+          "film_strength": "Pa", "max_film_stress": "Pa", "s_at_max_film_stress": "m"}
 _SUMMARY_KEYS = {k: f"{k}_{u}" for k, u in _UNITS.items()} | {
     "s_at_max": "s_at_max_tendon_load_m", "z_at_max": "z_at_max_tendon_load_m"}
 
@@ -228,6 +287,8 @@ def load_table(
     n_tendons: int,
     stations: int = 101,
     altitude: float | None = None,
+    base_fitting_radius: float = 0.0,
+    apex_fitting_radius: float = 0.0,
 ) -> LoadTable:
     """Tabulate the loads on one shape of ``balloon`` at evenly spaced stations.
 
@@ -243,6 +304,9 @@ def load_table(
         Number of stations from the base to the apex (both included), >= 3.
     altitude : float, optional
         Altitude of the shape, m, in [0, 86000]; only recorded.
+    base_fitting_radius, apex_fitting_radius : float
+        m, >= 0: the film stress is given only where r exceeds them (below
+        and above the largest radius); with a build only.
 
     Returns
     -------
@@ -260,6 +324,8 @@ def load_table(
         raise InputError(f"balloon must be a SizedBalloon, got {type(balloon).__name__}")
     if altitude is not None:
         altitude = check_real("altitude", altitude, 0.0, ALTITUDE_MAX, unit="m")
+    fits = (check_real("gores.base_fitting_radius", base_fitting_radius, 0.0, math.inf, unit="m"),
+            check_real("gores.apex_fitting_radius", apex_fitting_radius, 0.0, math.inf, unit="m"))
     shape = balloon.design if shape is None else shape
     _check_shape_of(balloon, shape)
 
@@ -293,6 +359,8 @@ def load_table(
         tendon_load_base=load_base, tendon_load_apex=per_tendon * shape.tension_apex,
         tendon_load_max=per_tendon * q_max, s_at_max=s_max * lam_m, z_at_max=z_max * lam_m,
         base_vertical_force=n * load_base * math.cos(theta0),
+        **build_fields(balloon, shape, p.s * lam_m, p.Q * per_tendon,
+                         per_tendon * q_max, s_max * lam_m, fits),
     )
 
 
@@ -302,6 +370,8 @@ def load_tables(
     *,
     n_tendons: int,
     stations: int = 101,
+    base_fitting_radius: float = 0.0,
+    apex_fitting_radius: float = 0.0,
 ) -> tuple[LoadTable, ...]:
     """One :class:`LoadTable` per ascent state, in the order given.
 
@@ -312,6 +382,8 @@ def load_tables(
     states : sequence of AscentState
         From :func:`envelope.sizing.ascent_states`.
     n_tendons, stations : int
+        As for :func:`load_table`.
+    base_fitting_radius, apex_fitting_radius : float
         As for :func:`load_table`.
 
     Raises
@@ -330,8 +402,9 @@ def load_tables(
                                           != balloon.specific_buoyancy):
             raise InputError(f"states[{i}] (altitude {st.altitude:g} m) is of another balloon")
         out.append(load_table(balloon, st.shape, n_tendons=n_tendons, stations=stations,
-                              altitude=st.altitude))
+                              altitude=st.altitude, base_fitting_radius=base_fitting_radius,
+                              apex_fitting_radius=apex_fitting_radius))
     return tuple(out)
 
 
-__all__ = ["COLUMN_FIELDS", "LoadTable", "load_table", "load_tables"]
+__all__ = ["BUILD_FIELDS", "COLUMN_FIELDS", "LoadTable", "load_table", "load_tables"]

@@ -1,0 +1,139 @@
+"""Film stress and tape safety factors along a shape (SPEC section 10), SI units.
+
+With the payload weight ``L``, ``N`` tapes and the meridional tension ``Q``
+per radian of azimuth (units of L):
+
+- tape load ``F = 2*pi*Q*L/N`` and safety factor ``strength / F``;
+- film stress resultant ``N_m = Q*L/r`` (N/m) if the film alone carried the
+  load on the circumference ``2*pi*r``; only where ``r`` exceeds the fitting
+  radius (the base fitting's below the largest radius, the apex fitting's
+  above it), undefined (NaN here, blank or null in files) elsewhere;
+- film thickness ``t = (w_0 + caps there) / film density`` and stress
+  ``N_m / t`` (Pa), margin ``film_strength / stress``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from .atmosphere import G0
+from .build import EnvelopeBuild
+from .shape import Shape
+from .sizing import SizedBalloon
+
+#: Evenly spaced samples of the arc used to locate the largest film stress.
+SEARCH_POINTS = 4001
+
+
+@dataclass(frozen=True)
+class FilmStress:
+    """Film stress of one shape: a callable of arc length, in SI.
+
+    Attributes
+    ----------
+    shape : Shape
+    build : EnvelopeBuild
+    areal_density : float
+        The gore film's, kg/m^2.
+    weight : float
+        Payload weight L, N.
+    length_scale : float
+        lambda, m.
+    base_fitting_radius, apex_fitting_radius : float
+        m; the stress is undefined where r is not above them.
+    """
+
+    shape: Shape
+    build: EnvelopeBuild
+    areal_density: float
+    weight: float
+    length_scale: float
+    base_fitting_radius: float = 0.0
+    apex_fitting_radius: float = 0.0
+
+    def thickness(self, s_m: np.ndarray) -> np.ndarray:
+        """Film thickness at arc lengths ``s_m`` (m), the caps that lie there included, m."""
+        return self.build.thickness(self.areal_density, s_m,
+                                    self.shape.length * self.length_scale)
+
+    def resultant(self, s_m: np.ndarray) -> np.ndarray:
+        """``Q*L/r`` (N/m) at arc lengths ``s_m``; NaN where r is not above the fitting radius."""
+        s_m = np.asarray(s_m, dtype=float)
+        p = self.shape.sample(s_m / self.length_scale)
+        r_m = p.r * self.length_scale
+        fit = np.where(s_m <= self.shape.s_at_r_max * self.length_scale,
+                       self.base_fitting_radius, self.apex_fitting_radius)
+        ok = (r_m > fit) & (r_m > 0.0)
+        out = np.full(s_m.shape, np.nan)
+        out[ok] = p.Q[ok] * self.weight / r_m[ok]
+        return out
+
+    def stress(self, s_m: np.ndarray) -> np.ndarray:
+        """Film stress ``N_m / t`` (Pa) at arc lengths ``s_m``; NaN where undefined."""
+        return self.resultant(s_m) / self.thickness(s_m)
+
+    def maximum(self) -> tuple[float, float]:
+        """Largest film stress (Pa) and its arc length (m); NaN, NaN if nowhere defined.
+
+        A dense grid brackets it; a bounded scalar search refines it on the
+        solution polynomial when both neighbours are defined.
+        """
+        length_m = self.shape.length * self.length_scale
+        s = np.linspace(0.0, length_m, SEARCH_POINTS)
+        v = self.stress(s)
+        if not np.isfinite(v).any():
+            return float("nan"), float("nan")
+        i = int(np.nanargmax(v))
+        best_v, best_s = float(v[i]), float(s[i])
+        lo, hi = max(i - 1, 0), min(i + 1, s.size - 1)
+        if np.isfinite(v[lo]) and np.isfinite(v[hi]) and lo < i < hi:
+            def neg(x: float) -> float:
+                val = self.stress(np.array([x]))[0]
+                return -val if np.isfinite(val) else 0.0
+            res = minimize_scalar(neg, bounds=(s[lo], s[hi]), method="bounded",
+                                  options={"xatol": 1e-9 * length_m})
+            if -res.fun > best_v:
+                best_v, best_s = float(-res.fun), float(res.x)
+        return best_v, best_s
+
+
+def build_fields(balloon: SizedBalloon, shape: Shape, s_m: np.ndarray, load: np.ndarray,
+                   load_max: float, s_load_max: float,
+                   fits: tuple[float, float]) -> dict[str, Any]:
+    """Stress and safety-factor fields of a load table (none without a build).
+
+    ``s_m`` and ``load`` are the table's stations (m) and tendon loads (N);
+    ``load_max`` and ``s_load_max`` the largest tendon load and where; ``fits``
+    the base and apex fitting radii, m.
+    """
+    b = balloon.build
+    if b is None:
+        return {}
+    fs = FilmStress(shape, b, balloon.areal_density, balloon.weight, balloon.length_scale,
+                    *fits)
+    resultant = fs.resultant(s_m)
+    thickness = fs.thickness(s_m)
+    stress = resultant / thickness
+    top, s_top = fs.maximum()
+    finite = stress[np.isfinite(stress)]
+    if finite.size and (not math.isfinite(top) or finite.max() > top):
+        # A station may hit the peak closer than the search grid.
+        i = int(np.nanargmax(stress))
+        top, s_top = float(stress[i]), float(s_m[i])
+    out: dict[str, Any] = {
+        "film_stress_resultant": resultant, "film_thickness": thickness,
+        "film_stress": stress, "envelope_weight": balloon.envelope_mass * G0,
+        "max_film_stress": top, "s_at_max_film_stress": s_top}
+    if b.tape_strength is not None:
+        out |= {"tape_safety_factor": b.tape_strength / load, "tape_strength": b.tape_strength,
+                "min_tape_safety_factor": b.tape_strength / load_max,
+                "s_at_min_tape_safety_factor": s_load_max}
+    if b.film_strength is not None:
+        out |= {"film_margin": b.film_strength / stress, "film_strength": b.film_strength,
+                "min_film_margin": b.film_strength / top}
+    return out
