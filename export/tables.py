@@ -5,7 +5,11 @@ then one row per station, comma separated, ``\\n`` line ends, every value
 with 6 decimals (1 um, 1 uN, 1 uPa, 1e-6 degree), ``-0.000000`` written as
 ``0.000000``; byte-for-byte deterministic. Columns: ``station`` (1-based),
 ``s_m, r_m, z_m, theta_deg, Q_N_per_rad, tendon_load_N, pressure_Pa,
-gore_width_m``.
+gore_width_m``; with an envelope build (SPEC section 10) also
+``tape_safety_factor`` (with a tape strength), ``film_stress_resultant_N_per_m``,
+``film_thickness_m``, ``film_stress_Pa`` and ``film_margin`` (with a film
+strength). A value that is not defined there (the film stress where r is
+not above the fitting radius) is an empty field, never NaN.
 
 JSON (all shapes of one balloon)::
 
@@ -14,7 +18,8 @@ JSON (all shapes of one balloon)::
      "ascent": [{"summary": {...}, "columns": {...}}, ...]}
 
 ``summary`` holds :meth:`envelope.loads.LoadTable.summary` (keys with units,
-in a fixed order), ``columns`` the CSV columns without ``station``. Floats
+in a fixed order), ``columns`` the CSV columns without ``station``
+(undefined values are ``null``). Floats
 are plain JSON numbers at full precision (Python's shortest round-trip
 form); NaN, infinities and a missing altitude are ``null``.
 
@@ -34,7 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from envelope.errors import InputError
-from envelope.loads import COLUMN_FIELDS, LoadTable
+from envelope.loads import BUILD_FIELDS, COLUMN_FIELDS, LoadTable
 from envelope.sizing import AscentState
 from export.atomic import write_text
 
@@ -42,6 +47,11 @@ from export.atomic import write_text
 COLUMN_NAMES = dict(zip(COLUMN_FIELDS, ("s_m", "r_m", "z_m", "theta_deg", "Q_N_per_rad",
                                         "tendon_load_N", "pressure_Pa", "gore_width_m"),
                         strict=True))
+
+#: Column names of the envelope-as-built columns (present with a build only).
+BUILD_COLUMN_NAMES = dict(zip(BUILD_FIELDS, (
+    "tape_safety_factor", "film_stress_resultant_N_per_m", "film_thickness_m", "film_stress_Pa",
+    "film_margin"), strict=True))
 
 #: Columns of the ascent CSV, from :meth:`envelope.sizing.AscentState.summary`.
 ASCENT_COLUMNS = ("altitude_m", "tau", "theta0_deg", "zero_pressure_level_m", "height_m",
@@ -68,6 +78,18 @@ _MD_ROWS = (
     ("payload_weight_N", "Payload weight", "N"),
 )
 
+#: Markdown summary rows of the envelope as built, shown when the table has them.
+_MD_BUILD_ROWS = (
+    ("envelope_weight_N", "Envelope weight (film, caps, tapes)", "N"),
+    ("tape_strength_N", "Tape strength", "N"),
+    ("min_tape_safety_factor", "Smallest tape safety factor", ""),
+    ("s_at_min_tape_safety_factor_m", "Smallest tape safety factor at s", "m"),
+    ("max_film_stress_Pa", "Largest film stress", "Pa"),
+    ("s_at_max_film_stress_m", "Largest film stress at s", "m"),
+    ("film_strength_Pa", "Film strength", "Pa"),
+    ("min_film_margin", "Smallest film margin", ""),
+)
+
 
 def _check_table(table: object, what: str = "table") -> LoadTable:
     if not isinstance(table, LoadTable):
@@ -76,6 +98,8 @@ def _check_table(table: object, what: str = "table") -> LoadTable:
 
 
 def _fixed(x: float) -> str:
+    if not math.isfinite(x):
+        return ""  # undefined there (film stress inside a fitting): an empty field
     text = f"{x:.{DECIMALS}f}"
     return text[1:] if text.startswith("-") and not text.strip("-0.") else text
 
@@ -106,9 +130,13 @@ def load_table_csv(table: LoadTable) -> str:
         If ``table`` is not a :class:`LoadTable`.
     """
     t = _check_table(table)
-    cols = [getattr(t, f) for f in COLUMN_FIELDS]
+    cols = [getattr(t, f) for f in t.column_fields]
     rows = [[str(i + 1), *(_fixed(c[i]) for c in cols)] for i in range(t.n_stations)]
-    return _csv(("station", *COLUMN_NAMES.values()), rows)
+    return _csv(("station", *(_name(f) for f in t.column_fields)), rows)
+
+
+def _name(field: str) -> str:
+    return COLUMN_NAMES.get(field) or BUILD_COLUMN_NAMES[field]
 
 
 def ascent_table_csv(states: Sequence[AscentState]) -> str:
@@ -143,8 +171,8 @@ def _plain(v: Any) -> Any:
 def _table_object(t: LoadTable) -> dict[str, Any]:
     return {
         "summary": {k: _plain(v) for k, v in t.summary().items()},
-        "columns": {COLUMN_NAMES[f]: [_plain(x) for x in getattr(t, f).tolist()]
-                    for f in COLUMN_FIELDS},
+        "columns": {_name(f): [_plain(x) for x in getattr(t, f).tolist()]
+                    for f in t.column_fields},
     }
 
 
@@ -240,11 +268,18 @@ def load_tables_markdown(design_table: LoadTable, ascent_tables: Sequence[LoadTa
         keys = ("altitude_m", "tau", "theta0_deg", "zero_pressure_level_m", "height_m",
                 "diameter_m", "cross_section_m2", "apex_pressure_Pa", "tendon_load_max_N",
                 "s_at_max_tendon_load_m", "z_at_max_tendon_load_m")
+        extra = [(k, h) for k, h in (("min_tape_safety_factor", "Min tape safety factor"),
+                                     ("max_film_stress_Pa", "Max film stress (Pa)"))
+                 if k in s]
+        header = (*header, *(h for _, h in extra))
+        keys = (*keys, *(k for k, _ in extra))
         rows = [[_md_number(t.summary()[k]) for k in keys] for t in ascent]
         lines += ["## Ascent", "", *_md_table(header, rows), ""]
     for t in (design, *ascent):
         ts = t.summary()
         rows = [[label, _md_number(ts[k]), unit] for k, label, unit in _MD_ROWS]
+        rows += [[label, _md_number(ts[k]), unit] for k, label, unit in _MD_BUILD_ROWS
+                 if k in ts]
         lines += [f"## {_heading(t)}", "",
                   *_md_table(("Quantity", "Value", "Unit"), rows, "lrl"), ""]
     return "\n".join(lines)
@@ -273,6 +308,6 @@ def write_load_tables_markdown(design_table: LoadTable, ascent_tables: Sequence[
     return write_text(path, load_tables_markdown(design_table, ascent_tables, title=title))
 
 
-__all__ = ["ASCENT_COLUMNS", "COLUMN_NAMES", "ascent_table_csv", "load_table_csv",
-           "load_tables_json", "load_tables_markdown", "write_ascent_table_csv",
+__all__ = ["ASCENT_COLUMNS", "BUILD_COLUMN_NAMES", "COLUMN_NAMES", "ascent_table_csv",
+           "load_table_csv", "load_tables_json", "load_tables_markdown", "write_ascent_table_csv",
            "write_load_table_csv", "write_load_tables_json", "write_load_tables_markdown"]

@@ -1,0 +1,68 @@
+"""Load tables of the envelope as built in CSV, JSON and Markdown: blank, never NaN."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+
+import numpy as np
+
+from export.tables import (
+    BUILD_COLUMN_NAMES,
+    COLUMN_NAMES,
+    load_table_csv,
+    load_tables_json,
+    load_tables_markdown,
+)
+from tests.envelope.test_build_loads import capped
+
+HALF_ULP = 5e-7 * (1 + 1e-9)
+
+
+def _no_nan(token: str) -> float:
+    raise AssertionError(f"JSON holds {token}")
+
+
+def test_csv_has_the_build_columns_and_blanks_where_undefined():
+    _, _, design, tables = capped()
+    for t in (design, *tables):
+        text = load_table_csv(t)
+        assert "nan" not in text.lower() and "inf" not in text.lower()
+        rows = list(csv.reader(io.StringIO(text)))
+        assert rows[0] == ["station", *COLUMN_NAMES.values(), *BUILD_COLUMN_NAMES.values()]
+        for name, field in (("film_stress_Pa", "film_stress"),
+                            ("film_stress_resultant_N_per_m", "film_stress_resultant"),
+                            ("film_margin", "film_margin"),
+                            ("tape_safety_factor", "tape_safety_factor"),
+                            ("film_thickness_m", "film_thickness")):
+            j = rows[0].index(name)
+            values = getattr(t, field)
+            for row, v in zip(rows[1:], values, strict=True):
+                if math.isnan(v):
+                    assert row[j] == ""
+                else:
+                    assert abs(float(row[j]) - v) <= HALF_ULP, (name, row[j], v)
+
+
+def test_json_nulls_where_undefined_and_reloads_exactly():
+    _, _, design, tables = capped()
+    doc = json.loads(load_tables_json(design, tables), parse_constant=_no_nan)
+    for obj, t in zip((doc["design"], *doc["ascent"]), (design, *tables), strict=True):
+        stress = obj["columns"]["film_stress_Pa"]
+        expect = [None if math.isnan(v) else v for v in t.film_stress.tolist()]
+        assert stress == expect
+        assert None in stress and stress.count(None) < len(stress)
+        s = obj["summary"]
+        assert s["max_film_stress_Pa"] == t.max_film_stress
+        assert s["min_tape_safety_factor"] == t.min_tape_safety_factor
+        assert np.isfinite(s["envelope_weight_N"])
+
+
+def test_markdown_states_the_critical_figures():
+    _, _, design, tables = capped()
+    text = load_tables_markdown(design, tables)
+    assert "Smallest tape safety factor" in text and "Largest film stress" in text
+    assert "Min tape safety factor" in text  # a column of the ascent table
+    assert "nan" not in text.lower()
