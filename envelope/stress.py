@@ -15,6 +15,7 @@ per radian of azimuth (units of L):
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -136,4 +137,61 @@ def build_fields(balloon: SizedBalloon, shape: Shape, s_m: np.ndarray, load: np.
     if b.film_strength is not None:
         out |= {"film_margin": b.film_strength / stress, "film_strength": b.film_strength,
                 "min_film_margin": b.film_strength / top}
+    return out
+
+
+def critical_figures(balloon: SizedBalloon, tables: Sequence[Any]) -> dict[str, Any]:
+    """Mass breakdown and the critical tape and film figures over the flight, for a summary.
+
+    Parameters
+    ----------
+    balloon : SizedBalloon
+        With a build.
+    tables : sequence of LoadTable
+        One per shape searched (the float shape and every ascent altitude), from
+        :func:`envelope.loads.load_tables` with the same balloon.
+
+    Returns
+    -------
+    dict
+        ``film_mass_kg`` (gore film only), ``cap_mass_kg``, ``cap_masses_kg``,
+        ``tape_mass_kg``, ``envelope_mass_kg``, ``film_thickness_m``; the smallest
+        tape safety factor and the largest film stress with the altitude and arc
+        length where they occur (None where not defined: no tape strength, or
+        no station outside the fittings), ``tape_strength_N``,
+        ``film_strength_Pa`` and ``min_film_margin``.
+    """
+    b = balloon.build
+    out: dict[str, Any] = {
+        "film_mass_kg": balloon.film_mass,
+        "cap_mass_kg": balloon.cap_mass,
+        "cap_masses_kg": list(balloon.cap_masses),
+        "tape_mass_kg": balloon.tape_mass,
+        "envelope_mass_kg": balloon.envelope_mass,
+        "film_thickness_m": balloon.film_thickness,
+    }
+    sf = [t for t in tables if t.min_tape_safety_factor is not None]
+    low = min(sf, key=lambda t: t.min_tape_safety_factor) if sf else None
+    out |= {
+        "tape_strength_N": b.tape_strength if b is not None else None,
+        "min_tape_safety_factor": low.min_tape_safety_factor if low else None,
+        "min_tape_safety_factor_altitude_m": low.altitude if low else None,
+        "min_tape_safety_factor_s_m": low.s_at_min_tape_safety_factor if low else None,
+        "min_tape_safety_factor_tape_load_N": low.tendon_load_max if low else None,
+    }
+    st = [t for t in tables if t.max_film_stress is not None and math.isfinite(t.max_film_stress)]
+    high = max(st, key=lambda t: t.max_film_stress) if st else None
+    thick = None
+    if high is not None:
+        thick = float(b.thickness(balloon.areal_density, np.array([high.s_at_max_film_stress]),
+                                  balloon.meridian_length)[0])
+    out |= {
+        "max_film_stress_Pa": high.max_film_stress if high else None,
+        "max_film_stress_altitude_m": high.altitude if high else None,
+        "max_film_stress_s_m": high.s_at_max_film_stress if high else None,
+        "max_film_stress_thickness_m": thick,
+        "film_strength_Pa": b.film_strength if b is not None else None,
+        "min_film_margin": (b.film_strength / high.max_film_stress
+                            if high and b is not None and b.film_strength else None),
+    }
     return out

@@ -15,6 +15,7 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
+from envelope.loads import LoadTable  # noqa: E402
 from envelope.shape import Shape  # noqa: E402
 from gores import GorePattern  # noqa: E402
 
@@ -85,6 +86,50 @@ def tendon_load_png(shapes: Sequence[Shape], weight: float, length_scale: float,
     ax.set_title("Meridional tendon load")
     ax.grid(True, lw=0.3)
     ax.legend(fontsize=7)
+    fig.tight_layout()
+    return _png(fig)
+
+
+def stress_png(tables: Sequence[LoadTable], labels: Sequence[str],
+               caps: Sequence[float] = ()) -> bytes:
+    """Tape load and film stress along the meridian, with the caps' extents shaded.
+
+    Parameters
+    ----------
+    tables : sequence of LoadTable
+        With a build (e.g. float and launch); each drawn in both panels.
+    labels : sequence of str
+        Legend entry per table.
+    caps : sequence of float
+        Cap lengths, m down the meridian from the apex.
+    """
+    fig = Figure(figsize=(7.6, 6.4))
+    ax_load, ax_stress = fig.subplots(2, 1, sharex=True)
+    colors = ("#0033cc", "#d00000", "#008800", "#aa6600")
+    length = tables[0].length
+    for k, c in enumerate(sorted(caps, reverse=True)):
+        for ax in (ax_load, ax_stress):
+            ax.axvspan(length - c, length, color="0.5", alpha=0.10 + 0.06 * k, lw=0,
+                       label=f"cap {k + 1}: last {c:g} m" if ax is ax_load else None)
+    for i, (t, label) in enumerate(zip(tables, labels, strict=True)):
+        color = colors[i % len(colors)]
+        ax_load.plot(t.s, t.tendon_load, color=color, lw=1.4, label=label)
+        ok = np.isfinite(t.film_stress)  # undefined inside the fittings: not drawn
+        ax_stress.plot(t.s[ok], t.film_stress[ok] / 1e6, color=color, lw=1.4, label=label)
+    strength = tables[0].tape_strength
+    if strength is not None:
+        ax_load.axhline(strength, color="k", lw=0.8, ls="--", label=f"tape strength {strength:g} N")
+    if tables[0].film_strength is not None:
+        ax_stress.axhline(tables[0].film_strength / 1e6, color="k", lw=0.8, ls="--",
+                          label="film strength")
+    ax_stress.set_yscale("log")
+    ax_load.set_ylabel(f"load per tape (N), {tables[0].n_tendons} tapes")
+    ax_stress.set_ylabel("film stress if the film alone\ncarried the load (MPa)")
+    ax_stress.set_xlabel("arc length from the base fitting, s (m)")
+    ax_load.set_title("Tape load and film stress along the meridian")
+    for ax in (ax_load, ax_stress):
+        ax.grid(True, lw=0.3)
+        ax.legend(fontsize=7)
     fig.tight_layout()
     return _png(fig)
 

@@ -27,6 +27,8 @@ FILE_NOTES: dict[str, str] = {
     "profiles.png": "figure: float shape and ascent family",
     "tendon_load.png": "figure: tendon load along the meridian",
     "gore.png": "figure: gore outline",
+    "stress.png": "figure: tape load and film stress along the meridian, float and launch, "
+                  "caps shaded",
 }
 
 
@@ -97,6 +99,7 @@ def report_markdown(summary: Mapping, states: Sequence[AscentState],
         "",
         "![tendon load](tendon_load.png)",
         "",
+        *build_lines(s),
         "## Ascent",
         "",
         "| Altitude (m) | tau | theta0 (deg) | Zero-pressure level (m) | Height (m) | "
@@ -135,3 +138,59 @@ def report_markdown(summary: Mapping, states: Sequence[AscentState],
 def _angle(deg: float) -> str:
     # Far below float theta0 is of order 1e-20 deg, at times with a rounding sign.
     return f"{0.0 if abs(deg) < 5e-4 else deg:.3f}"
+
+
+def _when(altitude: float | None, summary: Mapping) -> str:
+    """An altitude in words: float, launch or just metres."""
+    if altitude is None or altitude == summary.get("float_altitude_m"):
+        return f"at float ({summary.get('float_altitude_m') or 0:,.0f} m)"
+    if altitude == summary.get("launch_altitude_m"):
+        return f"at launch ({altitude:,.0f} m)"
+    return f"at {altitude:,.0f} m altitude"
+
+
+def _where(s_m: float, summary: Mapping) -> str:
+    """An arc length in words, from the nearer pole."""
+    length = summary["meridian_length_m"]
+    if s_m > 0.5 * length:
+        return f"s = {s_m:.2f} m, {length - s_m:.2f} m below the apex"
+    return f"s = {s_m:.2f} m from the base"
+
+
+def build_lines(s: Mapping) -> list[str]:
+    """The report's section on the envelope as built (empty without its summary keys).
+
+    The mass breakdown, the tape and film stress figure, and the smallest tape
+    safety factor and the largest film stress, each in one sentence: what, where, when.
+    """
+    if "envelope_mass_kg" not in s:
+        return []
+    rows = [_row("Gore film", f"{s['film_mass_kg']:,.1f}", "kg")]
+    rows += [_row(f"Cap {k + 1}", f"{m:,.1f}", "kg") for k, m in enumerate(s["cap_masses_kg"])]
+    rows += [_row("Load tapes", f"{s['tape_mass_kg']:,.1f}", "kg"),
+             _row("Envelope (film + caps + tapes)", f"{s['envelope_mass_kg']:,.1f}", "kg"),
+             _row("Payload", f"{s['payload_mass_kg']:,.1f}", "kg"),
+             _row("Gross lift / g (balances payload + envelope)",
+                  f"{s['gross_lift_N'] / 9.80665:,.1f}", "kg")]
+    lines = ["## Envelope as built", "",
+             f"Gore film {s['film_thickness_m'] * 1e6:.1f} um thick. Mass breakdown:", "",
+             "| Part | Mass | Unit |", "|:--|--:|:--|", *rows, ""]
+    if s.get("min_tape_safety_factor") is not None:
+        lines += [
+            f"The smallest tape safety factor is {s['min_tape_safety_factor']:.2f} (tape "
+            f"strength {s['tape_strength_N']:g} N over a load of "
+            f"{s['min_tape_safety_factor_tape_load_N']:,.1f} N per tape), at "
+            f"{_where(s['min_tape_safety_factor_s_m'], s)}, "
+            f"{_when(s['min_tape_safety_factor_altitude_m'], s)}.", ""]
+    if s.get("max_film_stress_Pa") is not None:
+        margin = ("" if s.get("min_film_margin") is None else
+                  f"; the film margin there is {s['min_film_margin']:.3g} against "
+                  f"{s['film_strength_Pa'] / 1e6:g} MPa")
+        lines += [
+            f"The largest film stress is {s['max_film_stress_Pa'] / 1e6:,.2f} MPa (the "
+            f"meridional load Q*L/r carried by the film alone, "
+            f"{s['max_film_stress_thickness_m'] * 1e6:.1f} um thick there), at "
+            f"{_where(s['max_film_stress_s_m'], s)}, {_when(s['max_film_stress_altitude_m'], s)}"
+            f"{margin}. Next to the fittings the tapes, not the film, carry the load.", ""]
+    lines += ["![tape load and film stress](stress.png)", ""]
+    return lines

@@ -13,6 +13,13 @@ the value at each vertex's station; the tendons carry ``tendon_load`` too.
 The tendon curves share their points with the envelope's vertices at the
 tendon azimuths ``2*pi*g/N``.
 
+With an envelope build (SPEC section 10) the envelope also carries
+``primvars:film_stress`` (Pa, the film stress resultant Q*L/r over the
+thickness; 0 where it is not defined, inside the fitting radii) and, with a
+tape strength, ``primvars:tape_safety_factor`` (on the tendons too); each
+cap is a GeomSubset ``cap_1 ...`` of family "cap" (familyType unrestricted:
+the caps overlap) holding the faces whose stations lie on it.
+
 Ascent frames are time samples: for each ``(time_code, meridian)`` the
 points, normals, extent and primvars of the mesh and of the curves are
 sampled at ``time_code`` with the topology of the design shape (so every
@@ -41,6 +48,7 @@ from envelope.validate import check_int, check_real
 
 from .atomic import write_bytes
 from .mesh import MAX_SEGMENTS, check_mesh, gore_face_index, mesh_vertices, revolve
+from .usd_build import build_primvars, cap_subsets
 
 __all__ = ["UsdError", "build_stage", "default_segments", "usd_bytes", "validate_stage",
            "write_usd"]
@@ -78,7 +86,8 @@ class _Shape:
     """Arrays of one meridian on the shared topology (mesh and tendon curves)."""
 
     def __init__(
-        self, meridian: Meridian, segments: int, n_gores: int, faces: np.ndarray | None = None
+        self, meridian: Meridian, segments: int, n_gores: int, faces: np.ndarray | None = None,
+        stress: np.ndarray | None = None, tape_strength: float | None = None,
     ) -> None:
         if faces is None:  # the design: fully checked (watertight, outward, manifold)
             mesh = revolve(meridian, segments)
@@ -99,6 +108,12 @@ class _Shape:
         idx = np.concatenate([ends[:, :1], ring, ends[:, 1:]], axis=1).ravel()
         self.curve_points = self.points[idx]
         self.curve_load = np.tile(load, n_gores)
+        self.station = station
+        # No NaN in a file: 0 where the film stress is not defined (inside a fitting).
+        self.stress = None if stress is None else np.nan_to_num(np.asarray(stress)[station],
+                                                                nan=0.0)
+        self.safety = None if tape_strength is None else tape_strength / self.load
+        self.curve_safety = None if tape_strength is None else tape_strength / self.curve_load
 
 
 def _check_frames(
@@ -135,6 +150,9 @@ def build_stage(
     segments: int | None = None,
     tendon_width: float = 0.025,
     playback_seconds: float = 10.0,
+    film_stress: Sequence[np.ndarray] | None = None,
+    tape_strength: float | None = None,
+    caps: Sequence[float] = (),
 ) -> Usd.Stage:
     """Build the in-memory stage described in the module docstring.
 
@@ -154,6 +172,13 @@ def build_stage(
         Displayed tendon (load tape) width, m.
     playback_seconds : float, optional
         Length of the animation, s (sets ``timeCodesPerSecond``).
+    film_stress : sequence of ndarray, optional
+        Film stress by station (Pa, NaN where undefined): the design's first,
+        then one per frame.
+    tape_strength : float, optional
+        Breaking strength of one tape, N: adds the tape safety factor.
+    caps : sequence of float
+        Cap lengths, m down the meridian from the apex: one GeomSubset each.
 
     Returns
     -------
@@ -169,8 +194,15 @@ def build_stage(
     if not isinstance(design, Meridian):
         raise InputError(f"design must be a Meridian, got {type(design).__name__}")
     frames = _check_frames(design, frames)
-    base = _Shape(design, m, n)
-    shapes = [(code, _Shape(mer, m, n, base.faces)) for code, mer in frames]
+    stresses = [None] * (len(frames) + 1) if film_stress is None else list(film_stress)
+    if len(stresses) != len(frames) + 1:
+        raise InputError(f"film_stress needs {len(frames) + 1} arrays (design and frames), "
+                         f"got {len(stresses)}")
+    if tape_strength is not None:
+        tape_strength = check_real("tapes.strength", tape_strength, 0.0, low_open=True, unit="N")
+    base = _Shape(design, m, n, stress=stresses[0], tape_strength=tape_strength)
+    shapes = [(code, _Shape(mer, m, n, base.faces, stresses[i + 1], tape_strength))
+              for i, (code, mer) in enumerate(frames)]
 
     stage = Usd.Stage.CreateInMemory()
     UsdGeom.SetStageMetersPerUnit(stage, UsdGeom.LinearUnits.meters)
@@ -207,6 +239,7 @@ def build_stage(
         load_pv.GetAttr(),
         pres_pv.GetAttr(),
     )
+    extra_attrs = build_primvars(pv, base.stress, base.safety)
 
     digits = len(str(n - 1))
     gores = gore_face_index(design.n_stations, m, n)
@@ -235,6 +268,12 @@ def build_stage(
         "tendon_load", Sdf.ValueTypeNames.FloatArray, UsdGeom.Tokens.vertex
     )
     curve_attrs = (curves.CreatePointsAttr(), curves.CreateExtentAttr(), curve_load.GetAttr())
+    curve_safety = None
+    if base.curve_safety is not None:
+        curve_safety = UsdGeom.PrimvarsAPI(curves).CreatePrimvar(
+            "tape_safety_factor", Sdf.ValueTypeNames.FloatArray, UsdGeom.Tokens.vertex
+        ).GetAttr()
+    cap_subsets(mesh, base.station, base.faces, design, caps)
 
     for code, shape in [(Usd.TimeCode.Default(), base)] + shapes:
         t = Usd.TimeCode(code) if not isinstance(code, Usd.TimeCode) else code
@@ -254,6 +293,11 @@ def build_stage(
         )
         for attr, value in zip(curve_attrs, values, strict=True):
             attr.Set(value, t)
+        for attr, value in ((extra_attrs.get("film_stress"), shape.stress),
+                            (extra_attrs.get("tape_safety_factor"), shape.safety),
+                            (curve_safety, shape.curve_safety)):
+            if attr is not None:
+                attr.Set(_floats(value), t)
     return stage
 
 
