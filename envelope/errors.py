@@ -15,7 +15,20 @@ class BalloonError(Exception):
 
 
 class InputError(BalloonError, ValueError):
-    """A value given by the user is outside its allowed range or of the wrong type."""
+    """A value given by the user is outside its allowed range or of the wrong type.
+
+    Parameters
+    ----------
+    message : str
+        One line naming the value and its allowed range.
+    key : str, optional
+        The name of the offending value as the user gave it (a mission key
+        path such as ``"gores.count"``, or an argument name), when known.
+    """
+
+    def __init__(self, message: str, key: str | None = None) -> None:
+        super().__init__(message)
+        self.key = key
 
 
 class ConvergenceError(BalloonError):

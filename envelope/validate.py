@@ -39,16 +39,16 @@ def check_real(
     -------
     float
     """
-    rng = _range_text(low, high, low_open, high_open, unit)
+    rng = range_text(low, high, low_open, high_open, unit)
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise InputError(f"{name} = {value!r} is not a number; allowed range {rng}")
+        raise InputError(f"{name} = {value!r} is not a number; allowed range {rng}", key=name)
     x = float(value)
     if not math.isfinite(x):
-        raise InputError(f"{name} = {x!r} is not finite; allowed range {rng}")
+        raise InputError(f"{name} = {x!r} is not finite; allowed range {rng}", key=name)
     too_low = x <= low if low_open else x < low
     too_high = x >= high if high_open else x > high
     if too_low or too_high:
-        raise InputError(f"{name} = {x!r} is out of range; allowed range {rng}")
+        raise InputError(f"{name} = {x!r} is out of range; allowed range {rng}", key=name)
     return x
 
 
@@ -63,13 +63,15 @@ def check_int(name: str, value: object, low: int, high: int | None = None) -> in
         if isinstance(value, float) and value.is_integer():
             value = int(value)
         else:
-            raise InputError(f"{name} = {value!r} is not a whole number; allowed range {rng}")
+            raise InputError(f"{name} = {value!r} is not a whole number; allowed range {rng}",
+                             key=name)
     if value < low or (high is not None and value > high):
-        raise InputError(f"{name} = {value!r} is out of range; allowed range {rng}")
+        raise InputError(f"{name} = {value!r} is out of range; allowed range {rng}", key=name)
     return int(value)
 
 
-def _range_text(low: float, high: float, low_open: bool, high_open: bool, unit: str) -> str:
+def range_text(low: float, high: float, low_open: bool, high_open: bool, unit: str) -> str:
+    """The interval in words: ``(0, 86000] m``; an infinite end is open."""
     lo = "(" if low_open or math.isinf(low) else "["
     hi = ")" if high_open or math.isinf(high) else "]"
     u = f" {unit}" if unit else ""

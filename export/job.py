@@ -123,14 +123,9 @@ def cut_mission_gores(mission: Mission, balloon: SizedBalloon) -> GorePattern:
                          areal_density=mission.envelope.areal_density)
     except InputError as exc:
         # Name the value as the mission file does ([gores] section).
-        text = str(exc)
-        if text.split(" ", 1)[0] in _GORE_KEYS:
-            raise InputError(f"gores.{text}") from None
+        if exc.key in type(g).model_fields:
+            raise InputError(f"gores.{exc}", key=f"gores.{exc.key}") from None
         raise
-
-
-_GORE_KEYS = ("count", "film_width", "seam_allowance", "base_fitting_radius",
-              "apex_fitting_radius", "width", "station_spacing")
 
 
 def run_job(

@@ -1,176 +1,150 @@
 """The mission file: a strict TOML description of one balloon job, in SI units.
 
-A mission names the payload, the envelope film, the float condition, how to
-cut the gores and which ascent altitudes to report (SPEC sections 3, 4, 7).
-Every key is listed in :data:`MISSION_KEYS` (name, type, unit, default,
-allowed range, meaning); :func:`mission_keys_markdown` prints that table for
-the README. Parsing is strict: an unknown key at any level, a value of the
-wrong type or out of its range raises :class:`~envelope.errors.InputError`
-naming the key path (``gores.count``) and what is allowed. Examples are in
-``examples/*.toml``.
+A mission names the payload, the envelope as built (gore film, caps, load
+tapes), the float condition, how to cut the gores and which ascent altitudes to
+report. The schema is declared once, as the pydantic models below: each field
+carries its type, default, physical range, unit and meaning, and everything
+else is derived from them - the checks, the documented key table
+(:func:`mission_keys`, :func:`mission_keys_markdown`, the README's table) and
+the error messages (:mod:`export.mission_errors`). Parsing is strict: an
+unknown key at any level, a value of the wrong type or out of its range raises
+:class:`~envelope.errors.InputError` naming the key path (``gores.count``,
+``caps[2].length``) and what is allowed. Examples are in ``examples/*.toml``.
 """
 
 from __future__ import annotations
 
 import tomllib
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any, Literal
 
 import numpy as np
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    ValidationError,
+    model_validator,
+)
+from pydantic_core import PydanticCustomError
 
 from envelope import atmosphere
 from envelope.errors import InputError
-from envelope.validate import check_int, check_real
-from gores.pattern import MAX_GORES, WIDTH_MODES
+from gores.pattern import MAX_GORES
+
+from .mission_errors import KeySpec, first_error, key_specs, show_path
 
 #: Gore count policy when the file gives neither ``gores.count`` nor
 #: ``gores.film_width``: choose the count from a film roll of this width, m.
 DEFAULT_FILM_WIDTH: float = 2.6
+#: Longest mission file read, bytes (a mission is a few hundred bytes).
+MAX_FILE_BYTES: int = 1 << 20
+#: Largest number of reported ascent altitudes.
+MAX_ASCENT_STEPS: int = 10_000
 GASES: tuple[str, ...] = tuple(atmosphere.GAS_MOLAR_MASS)
 
 
-@dataclass(frozen=True)
-class KeySpec:
-    """One documented mission-file key.
-
-    ``path`` is dotted (``"gores.count"``); ``type`` is the TOML type
-    (``"string"``, ``"number"`` = integer or float, ``"integer"``); ``unit`` is
-    SI (``""`` if none); ``default`` is used when the key is absent (``None``:
-    required if ``required``, else "not set"); ``allowed`` is the range in words.
-    """
-
-    path: str
-    type: str
-    unit: str
-    default: object
-    allowed: str
-    meaning: str
-    required: bool = False
-
-
-MISSION_KEYS: tuple[KeySpec, ...] = (
-    KeySpec("name", "string", "", "file name stem", "non-empty",
-            "Mission name, used in the report and summary."),
-    KeySpec("payload.mass", "number", "kg", None, "> 0",
-            "Suspended mass: everything hung from the base fitting.", True),
-    KeySpec("envelope.areal_density", "number", "kg/m^2", None, "> 0",
-            "Envelope mass per unit area, averaged over film + load tapes + caps.", True),
-    KeySpec("float.altitude", "number", "m", None, "(0, 86000]",
-            "Float (design) altitude, geometric, U.S. Standard Atmosphere 1976.", True),
-    KeySpec("float.gas", "string", "", "helium", "helium or hydrogen", "Lift gas."),
-    KeySpec("float.superheat", "number", "K", 0.0, "[0, 100]",
-            "Gas temperature above the ambient air at float (warmer gas lifts more)."),
-    KeySpec("float.specific_buoyancy", "number", "N/m^3", None, "(0, g*rho_air(0) ~ 12.01]",
-            "Optional: fixes the specific buoyancy b_d at float instead of atmosphere + "
-            "gas + superheat; the ascent still uses the atmosphere for tau."),
-    KeySpec("gores.count", "integer", "", None, "[3, 1000]",
-            "Number of gores (= number of tendons). Give this or gores.film_width, "
-            "not both; with neither, film_width = 2.6 m is used."),
-    KeySpec("gores.film_width", "number", "m", None, "> 2 * seam_allowance",
-            "Film roll width: the count is chosen so that the cut gore "
-            "(allowances included) fits the roll."),
-    KeySpec("gores.seam_allowance", "number", "m", 0.012, ">= 0",
-            "Seam allowance added on each long edge of a gore."),
-    KeySpec("gores.apex_fitting_radius", "number", "m", 0.4, ">= 0",
-            "Radius of the apex fitting; gores are trimmed there."),
-    KeySpec("gores.base_fitting_radius", "number", "m", 0.2, ">= 0",
-            "Radius of the base fitting; gores are trimmed there."),
-    KeySpec("gores.width", "string", "", "arc", "arc or chord",
-            "Finished gore width: arc 2*pi*r/N, or chord 2*r*sin(pi/N)."),
-    KeySpec("gores.station_spacing", "number", "m", 1.0, "> 0",
-            "Spacing of the station marks along the gore (arc length)."),
-    KeySpec("ascent.launch_altitude", "number", "m", 0.0, "[0, float.altitude)",
-            "Lowest reported ascent altitude (launch site)."),
-    KeySpec("ascent.steps", "integer", "", 24, "[2, 10000]",
-            "Number of reported altitudes, evenly spaced from launch to float inclusive."),
-)
-
-SECTIONS: tuple[str, ...] = ("payload", "envelope", "float", "gores", "ascent")
-
-
-def mission_keys() -> tuple[KeySpec, ...]:
-    """Return the documented mission keys, in file order."""
-    return MISSION_KEYS
-
-
-def mission_keys_markdown() -> str:
-    """Return :data:`MISSION_KEYS` as a Markdown table for the README."""
-    lines = ["| key | type | unit | default | allowed | meaning |", "|---|---|---|---|---|---|"]
-    for k in MISSION_KEYS:
-        default = "required" if k.required else ("not set" if k.default is None else k.default)
-        cells = (f"`{k.path}`", k.type, k.unit, str(default), k.allowed, k.meaning)
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
-
-
-def _set(obj: object, name: str, value: object) -> None:
-    object.__setattr__(obj, name, value)
-
-
-def _choice(name: str, value: object, allowed: tuple[str, ...]) -> str:
-    if not isinstance(value, str) or value not in allowed:
-        opts = ", ".join(repr(a) for a in allowed)
-        raise InputError(f"{name} = {value!r} is not allowed; allowed: {opts}")
+def _whole(value: object) -> object:
+    """TOML writes 12.0 for a whole count as readily as 12: accept it as an int."""
+    if isinstance(value, float) and value.is_integer() and abs(value) < 2**53:
+        return int(value)
     return value
 
 
-@dataclass(frozen=True)
-class PayloadSpec:
-    """``[payload]``: ``mass`` in kg (> 0), everything hung from the base fitting."""
-
-    mass: float
-
-    def __post_init__(self) -> None:
-        _set(self, "mass", check_real("payload.mass", self.mass, 0.0, low_open=True, unit="kg"))
+def _text(value: object) -> object:
+    """Names and revisions end up in one-line messages, title blocks and file
+    headers: no control characters (a newline would split the line)."""
+    if isinstance(value, str) and (not value.strip() or not value.isprintable()):
+        raise PydanticCustomError("printable", "blank, or holds control characters")
+    return value
 
 
-@dataclass(frozen=True)
-class EnvelopeSpec:
-    """``[envelope]``: ``areal_density`` in kg/m^2 (> 0), film + load tapes + caps."""
-
-    areal_density: float
-
-    def __post_init__(self) -> None:
-        v = check_real("envelope.areal_density", self.areal_density, 0.0, low_open=True,
-                       unit="kg/m^2")
-        _set(self, "areal_density", v)
+def _num(default: object = ..., *, unit: str = "", meaning: str, allowed: str | None = None,
+         **bounds: float) -> Any:
+    """A number field: finite, with the given bounds (gt/ge/lt/le), unit and meaning."""
+    extra: dict[str, Any] = {"unit": unit}
+    if allowed is not None:
+        extra["allowed"] = allowed
+    return Field(default, description=meaning, allow_inf_nan=False, json_schema_extra=extra,
+                 **bounds)
 
 
-@dataclass(frozen=True)
-class FloatSpec:
-    """``[float]``: the design (float) condition.
+Count = Annotated[int, BeforeValidator(_whole)]
+Text = Annotated[str, BeforeValidator(_text), Field(min_length=1, max_length=100)]
 
-    Attributes
-    ----------
-    altitude : float
-        Geometric float altitude, m, in (0, 86000].
-    gas : str
-        ``"helium"`` (default) or ``"hydrogen"``.
-    superheat : float
-        Gas temperature above ambient at float, K, in [0, 100]; default 0.
-    specific_buoyancy : float or None
-        If given, N/m^3 in (0, g*rho_air(0)]: used as b_d instead of the
-        atmosphere-and-gas value. Default None.
+
+class _Table(BaseModel):
+    """A table of the mission file: frozen, strict types, no unknown keys.
+
+    Built from a file through :func:`parse_mission`, which turns pydantic's
+    errors into one :class:`~envelope.errors.InputError` line; constructing a
+    table directly raises pydantic's ``ValidationError`` (also a ValueError).
     """
 
-    altitude: float
-    gas: str = "helium"
-    superheat: float = 0.0
-    specific_buoyancy: float | None = None
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True,
+                              validate_default=True)
 
-    def __post_init__(self) -> None:
-        _set(self, "altitude", check_real("float.altitude", self.altitude, 0.0,
-                                          atmosphere.ALTITUDE_MAX, low_open=True, unit="m"))
-        _set(self, "gas", _choice("float.gas", self.gas, GASES))
-        _set(self, "superheat", check_real("float.superheat", self.superheat, 0.0,
-                                           atmosphere.SUPERHEAT_MAX, unit="K"))
-        if self.specific_buoyancy is not None:
-            b = check_real("float.specific_buoyancy", self.specific_buoyancy, 0.0,
-                           atmosphere.max_specific_buoyancy(), low_open=True,
-                           unit="N/m^3")
-            _set(self, "specific_buoyancy", b)
+
+class PayloadSpec(_Table):
+    """``[payload]``."""
+
+    mass: float = _num(unit="kg", gt=0.0, le=1e5,
+                       meaning="Suspended mass: everything hung from the base fitting.")
+
+
+class EnvelopeSpec(_Table):
+    """``[envelope]``: the gore film."""
+
+    areal_density: float = _num(
+        unit="kg/m^2", gt=0.0, le=1.0,
+        meaning="Gore film mass per unit area; with no caps and no tapes, the average of "
+                "film + load tapes + caps.")
+    film_density: float = _num(
+        920.0, unit="kg/m^3", ge=100.0, le=5000.0,
+        meaning="Film material density: thickness = areal_density / film_density "
+                "(920 = polyethylene).")
+    film_strength: float | None = _num(
+        None, unit="Pa", gt=0.0, le=1e10,
+        meaning="Optional: allowable film stress, for the film margin in the load tables.")
+
+
+class CapSpec(_Table):
+    """One ``[[caps]]`` entry: an extra layer of film from the apex down the meridian."""
+
+    length: float = _num(unit="m", gt=0.0, le=1000.0,
+                         meaning="Cap length along the meridian from the apex (shorter than "
+                                 "the meridian).")
+    areal_density: float = _num(unit="kg/m^2", gt=0.0, le=1.0,
+                                meaning="Cap film mass per unit area.")
+
+
+class TapeSpec(_Table):
+    """``[tapes]``: one load tape on every gore seam."""
+
+    linear_density: float = _num(unit="kg/m", gt=0.0, le=1.0,
+                                 meaning="Mass per unit length of one load tape.")
+    strength: float | None = _num(None, unit="N", gt=0.0, le=1e7,
+                                  meaning="Optional: breaking strength of one tape, for the "
+                                          "tape safety factor.")
+
+
+class FloatSpec(_Table):
+    """``[float]``: the design (float) condition."""
+
+    altitude: float = _num(unit="m", gt=0.0, le=atmosphere.ALTITUDE_MAX,
+                           meaning="Float (design) altitude, geometric, U.S. Standard "
+                                   "Atmosphere 1976.")
+    gas: Literal["helium", "hydrogen"] = Field("helium", description="Lift gas.")
+    superheat: float = _num(0.0, unit="K", ge=0.0, le=atmosphere.SUPERHEAT_MAX,
+                            meaning="Gas temperature above the ambient air at float (warmer "
+                                    "gas lifts more).")
+    specific_buoyancy: float | None = _num(
+        None, unit="N/m^3", gt=0.0, le=atmosphere.max_specific_buoyancy(),
+        allowed="(0, g*rho_air(0) ~ 12.01]",
+        meaning="Optional: fixes the specific buoyancy b_d at float instead of atmosphere + "
+                "gas + superheat; the ascent still uses the atmosphere for tau.")
 
     def design_buoyancy(self) -> float:
         """Specific buoyancy at float b_d, N/m^3: the given value, else atmosphere + gas."""
@@ -179,173 +153,154 @@ class FloatSpec:
         return float(atmosphere.specific_buoyancy(self.altitude, self.gas, self.superheat))
 
 
-@dataclass(frozen=True)
-class GoreSpec:
+class GoreSpec(_Table):
     """``[gores]``: how to cut the gores.
 
     Exactly one of ``count`` and ``film_width`` is set; with neither given,
     ``film_width`` becomes :data:`DEFAULT_FILM_WIDTH` (2.6 m).
-
-    Attributes
-    ----------
-    count : int or None
-        Number of gores (and tendons), >= 3.
-    film_width : float or None
-        Film roll width, m, > 2 * seam_allowance; the gore module picks the
-        smallest count whose cut gore fits the roll.
-    seam_allowance : float
-        Allowance on each long edge, m, >= 0; default 0.012.
-    apex_fitting_radius, base_fitting_radius : float
-        Fitting radii, m, >= 0; defaults 0.4 and 0.2.
-    width : str
-        ``"arc"`` (default, 2*pi*r/N) or ``"chord"`` (2*r*sin(pi/N)).
-    station_spacing : float
-        Station-mark spacing along the gore, m, > 0; default 1.0.
     """
 
-    count: int | None = None
-    film_width: float | None = None
-    seam_allowance: float = 0.012
-    apex_fitting_radius: float = 0.4
-    base_fitting_radius: float = 0.2
-    width: str = "arc"
-    station_spacing: float = 1.0
+    count: Count | None = Field(
+        None, ge=3, le=MAX_GORES,
+        description="Number of gores (= number of tendons). Give this or gores.film_width, "
+                    "not both; with neither, film_width = 2.6 m is used.")
+    film_width: float | None = _num(
+        None, unit="m", gt=0.0, le=20.0, allowed="(2 * seam_allowance, 20]",
+        meaning="Film roll width: the count is chosen so that the cut gore (allowances "
+                "included) fits the roll.")
+    seam_allowance: float = _num(0.012, unit="m", ge=0.0, le=0.5,
+                                 meaning="Seam allowance added on each long edge of a gore.")
+    apex_fitting_radius: float = _num(0.4, unit="m", ge=0.0, le=50.0,
+                                      meaning="Radius of the apex fitting; gores are trimmed "
+                                              "there.")
+    base_fitting_radius: float = _num(0.2, unit="m", ge=0.0, le=50.0,
+                                      meaning="Radius of the base fitting; gores are trimmed "
+                                              "there.")
+    apex_end_allowance: float = _num(0.0, unit="m", ge=0.0, le=5.0,
+                                     meaning="Extra gore length beyond the apex trim, for "
+                                             "clamping in the fitting.")
+    base_end_allowance: float = _num(0.0, unit="m", ge=0.0, le=5.0,
+                                     meaning="Extra gore length beyond the base trim, for "
+                                             "clamping in the fitting.")
+    width: Literal["arc", "chord"] = Field(
+        "arc", description="Finished gore width: arc 2*pi*r/N, or chord 2*r*sin(pi/N).")
+    station_spacing: float = _num(1.0, unit="m", ge=0.01, le=1000.0,
+                                  meaning="Spacing of the station marks along the gore (arc "
+                                          "length).")
 
-    def __post_init__(self) -> None:
-        for name in ("seam_allowance", "apex_fitting_radius", "base_fitting_radius"):
-            _set(self, name, check_real(f"gores.{name}", getattr(self, name), 0.0, unit="m"))
-        _set(self, "station_spacing", check_real("gores.station_spacing", self.station_spacing,
-                                                 0.0, low_open=True, unit="m"))
-        _set(self, "width", _choice("gores.width", self.width, WIDTH_MODES))
+    @model_validator(mode="after")
+    def _one_count_policy(self) -> GoreSpec:
         if self.count is not None and self.film_width is not None:
-            raise InputError("gores.count and gores.film_width are both given; give exactly one "
-                             "(the count, or the roll width to choose the count from)")
-        if self.count is not None:
-            _set(self, "count", check_int("gores.count", self.count, 3, MAX_GORES))
-            return
-        fw = DEFAULT_FILM_WIDTH if self.film_width is None else self.film_width
-        fw = check_real("gores.film_width", fw, 0.0, low_open=True, unit="m")
-        if fw <= 2.0 * self.seam_allowance:
-            raise InputError(f"gores.film_width = {fw!r} m is out of range; allowed range "
-                             f"(2 * gores.seam_allowance = {2 * self.seam_allowance:g}, inf) m")
-        _set(self, "film_width", fw)
+            raise PydanticCustomError(
+                "mission_rule", "{message}",
+                {"key": "gores.film_width",
+                 "message": "gores.count and gores.film_width are both given; give exactly one "
+                            "(the count, or the roll width to choose the count from)"})
+        if self.count is None:
+            fw = DEFAULT_FILM_WIDTH if self.film_width is None else self.film_width
+            if fw <= 2.0 * self.seam_allowance:
+                raise PydanticCustomError(
+                    "mission_rule", "{message}",
+                    {"key": "gores.film_width",
+                     "message": f"gores.film_width = {fw!r} m is out of range; allowed range "
+                                f"(2 * gores.seam_allowance = {2 * self.seam_allowance:g}, 20] m"})
+            object.__setattr__(self, "film_width", fw)
+        return self
 
 
-@dataclass(frozen=True)
-class AscentSpec:
-    """``[ascent]``: reported altitudes, ``steps`` (>= 2) evenly from launch to float.
+class AscentSpec(_Table):
+    """``[ascent]``: the reported altitudes and the launch."""
 
-    Attributes
-    ----------
-    launch_altitude : float
-        m, in [0, float.altitude); default 0 (checked against the float
-        altitude by :class:`Mission`).
-    steps : int
-        Number of reported altitudes, launch and float included, in [2, 10000];
-        default 24.
-    """
-
-    launch_altitude: float = 0.0
-    steps: int = 24
-
-    def __post_init__(self) -> None:
-        _set(self, "launch_altitude", check_real("ascent.launch_altitude", self.launch_altitude,
-                                                 0.0, atmosphere.ALTITUDE_MAX, unit="m"))
-        _set(self, "steps", check_int("ascent.steps", self.steps, 2, 10_000))
+    launch_altitude: float = _num(0.0, unit="m", ge=0.0, le=atmosphere.ALTITUDE_MAX,
+                                  allowed="[0, float.altitude)",
+                                  meaning="Lowest reported ascent altitude (launch site).")
+    steps: Count = Field(24, ge=2, le=MAX_ASCENT_STEPS,
+                         description="Number of reported altitudes, evenly spaced from launch "
+                                     "to float inclusive.")
+    free_lift: float = _num(0.0, ge=0.0, le=1.0,
+                            meaning="Free lift at launch, a fraction of the total weight "
+                                    "(payload + envelope): the launch gas lifts (1 + "
+                                    "free_lift) times it; 0 = just enough to float.")
 
 
-@dataclass(frozen=True)
-class Mission:
+class Mission(_Table):
     """One balloon job: what :func:`load_mission` returns.
 
-    Attributes
-    ----------
-    name : str
-        Non-empty mission name.
-    payload, envelope, float, gores, ascent
-        The sections of the mission file (see their classes).
+    ``name`` and ``revision`` label the outputs; the tables are described by
+    their classes. ``caps`` is a tuple (possibly empty) and ``tapes`` is None
+    when the file has no ``[tapes]``.
     """
 
-    name: str
+    name: Text = Field(description="Mission name, used in the report, summary and drawings.")
+    revision: Text = Field("1", description="Design revision, printed in the drawings' title "
+                                            "blocks.")
     payload: PayloadSpec
     envelope: EnvelopeSpec
+    caps: tuple[CapSpec, ...] = Field((), strict=False, max_length=8,
+                                      description="Caps over the top.")
+    tapes: TapeSpec | None = None
     float: FloatSpec
-    gores: GoreSpec = field(default_factory=GoreSpec)
-    ascent: AscentSpec = field(default_factory=AscentSpec)
+    gores: GoreSpec = Field(default_factory=GoreSpec)
+    ascent: AscentSpec = Field(default_factory=AscentSpec)
 
-    def __post_init__(self) -> None:
-        if not isinstance(self.name, str) or not self.name.strip():
-            raise InputError(f"name = {self.name!r} is not allowed; allowed: a non-empty string")
+    @model_validator(mode="after")
+    def _launch_below_float(self) -> Mission:
         hf, h0 = self.float.altitude, self.ascent.launch_altitude
         if h0 >= hf:
-            raise InputError(f"ascent.launch_altitude = {h0!r} is out of range; allowed range "
-                             f"[0, float.altitude = {hf:g}) m")
+            raise PydanticCustomError(
+                "mission_rule", "{message}",
+                {"key": "ascent.launch_altitude",
+                 "message": f"ascent.launch_altitude = {h0!r} is out of range; allowed range "
+                            f"[0, float.altitude = {hf:g}) m"})
+        return self
 
     def ascent_altitudes(self) -> np.ndarray:
         """Reported ascent altitudes, m: ``ascent.steps`` values from launch to float."""
         return np.linspace(self.ascent.launch_altitude, self.float.altitude, self.ascent.steps)
 
+    def with_values(self, **changes: object) -> Mission:
+        """A new, checked mission with some keys changed.
+
+        Keys are the file's paths with ``__`` for the dot
+        (``with_values(ascent__steps=3, payload__mass=50.0)``); the result is
+        checked as a file would be, so a bad value raises InputError.
+        """
+        data = self.to_dict()
+        for path, value in changes.items():
+            sec, _, key = path.partition("__")
+            if key:
+                data.setdefault(sec, {})[key] = value
+            else:
+                data[sec] = value
+        return parse_mission(data, default_name=self.name)
+
     def to_dict(self) -> dict[str, Any]:
         """The mission as a nested dict of the file's keys (unset optional keys omitted)."""
-        out: dict[str, Any] = {"name": self.name}
-        for sec in SECTIONS:
-            out[sec] = {k: v for k, v in asdict(getattr(self, sec)).items() if v is not None}
+        out = self.model_dump(exclude_none=True)
+        if not out["caps"]:
+            del out["caps"]
+        else:
+            out["caps"] = list(out["caps"])
         return out
 
 
-def _type_ok(spec: KeySpec, value: object) -> bool:
-    if spec.type == "string":
-        return isinstance(value, str)
-    if isinstance(value, bool):
-        return False
-    if spec.type == "integer":
-        return isinstance(value, int) or (isinstance(value, float) and value.is_integer())
-    return isinstance(value, int | float)
+#: The documented keys, in file order (derived from the models above).
+MISSION_KEYS: tuple[KeySpec, ...] = key_specs(Mission)
 
 
-def _take(spec: KeySpec, value: object) -> object:
-    if not _type_ok(spec, value):
-        raise InputError(f"{spec.path} = {value!r} has the wrong type; expected a TOML "
-                         f"{spec.type}, allowed: {spec.allowed} {spec.unit}".rstrip())
-    return value
+def mission_keys() -> tuple[KeySpec, ...]:
+    """Return the documented mission keys, in file order."""
+    return MISSION_KEYS
 
 
-def _parse(data: Mapping[str, Any], default_name: str) -> Mission:
-    if not isinstance(data, Mapping):
-        raise InputError(f"a mission must be a TOML table, got {type(data).__name__}")
-    keys = {k.path: k for k in MISSION_KEYS}
-    top = {"name", *SECTIONS}
-    for key in data:
-        if key not in top:
-            raise InputError(f"{key} is not a mission key; allowed top-level keys: "
-                             + ", ".join(sorted(top)))
-    values: dict[str, dict[str, Any]] = {sec: {} for sec in SECTIONS}
-    for sec in SECTIONS:
-        table = data.get(sec, {})
-        if not isinstance(table, Mapping):
-            raise InputError(f"{sec} = {table!r} must be a table [{sec}]")
-        allowed = [p.split(".", 1)[1] for p in keys if p.startswith(sec + ".")]
-        for key, value in table.items():
-            if key not in allowed:
-                raise InputError(f"{sec}.{key} is not a mission key; allowed keys in "
-                                 f"[{sec}]: " + ", ".join(allowed))
-            values[sec][key] = _take(keys[f"{sec}.{key}"], value)
-    for spec in MISSION_KEYS:
-        sec, _, key = spec.path.partition(".")
-        if spec.required and key not in values[sec]:
-            raise InputError(f"{spec.path} is missing; it is required ({spec.unit}, "
-                             f"{spec.allowed}): {spec.meaning}")
-    name = _take(keys["name"], data["name"]) if "name" in data else default_name
-    if values["gores"].get("count") is not None:
-        values["gores"]["count"] = int(values["gores"]["count"])
-    return Mission(
-        name=name,  # type: ignore[arg-type]
-        payload=PayloadSpec(**values["payload"]),
-        envelope=EnvelopeSpec(**values["envelope"]),
-        float=FloatSpec(**values["float"]),
-        gores=GoreSpec(**values["gores"]),
-        ascent=AscentSpec(**values["ascent"]),
-    )
+def mission_keys_markdown() -> str:
+    """Return :data:`MISSION_KEYS` as a Markdown table (the README's mission-key table)."""
+    lines = ["| key | type | unit | default | allowed | meaning |", "|---|---|---|---|---|---|"]
+    for k in MISSION_KEYS:
+        default = "required" if k.required else ("not set" if k.default is None else k.default)
+        cells = (f"`{k.path}`", k.type, k.unit, str(default), k.allowed, k.meaning)
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def parse_mission(
@@ -371,14 +326,21 @@ def parse_mission(
     ------
     InputError
         Unknown key, wrong type, missing required key or value out of range;
-        the message names the key path and what is allowed.
+        the message names the key path and what is allowed, and ``key`` holds
+        the path.
     """
     if default_name is None:
         default_name = "mission" if source.startswith("<") else (Path(source).stem or "mission")
+    if not isinstance(data, Mapping):
+        raise InputError(f"{show_path(source)}: a mission must be a TOML table, "
+                         f"got {type(data).__name__}")
+    doc = dict(data)
+    doc.setdefault("name", default_name[:100] or "mission")
     try:
-        return _parse(data, default_name)
-    except InputError as exc:
-        raise InputError(f"{source}: {exc}") from None
+        return Mission.model_validate(doc)
+    except ValidationError as exc:
+        err = first_error(exc, Mission)
+        raise InputError(f"{show_path(source)}: {err}", key=err.key) from None
 
 
 def load_mission(path: str | Path) -> Mission:
@@ -387,7 +349,7 @@ def load_mission(path: str | Path) -> Mission:
     Parameters
     ----------
     path : str or Path
-        TOML file, UTF-8.
+        TOML file, UTF-8, at most :data:`MAX_FILE_BYTES`.
 
     Returns
     -------
@@ -396,22 +358,32 @@ def load_mission(path: str | Path) -> Mission:
     Raises
     ------
     InputError
-        The file is missing or unreadable, is not valid TOML (the message
-        carries tomllib's line and column), or fails :func:`parse_mission`.
+        The file is missing, unreadable, not a regular file or too large, is
+        not valid TOML (the message carries tomllib's line and column), or
+        fails :func:`parse_mission`.
     """
     p = Path(path)
+    where, named = repr(str(p)), show_path(str(p))
     try:
-        raw = p.read_bytes()
+        with p.open("rb") as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)
     except FileNotFoundError:
-        raise InputError(f"mission file {str(p)!r} does not exist") from None
+        raise InputError(f"mission file {where} does not exist") from None
     except OSError as exc:
-        raise InputError(f"mission file {str(p)!r} cannot be read: {exc.strerror or exc}") from None
+        raise InputError(f"mission file {where} cannot be read: {exc.strerror or exc}") from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise InputError(f"mission file {where} is larger than {MAX_FILE_BYTES} bytes")
     try:
         data = tomllib.loads(raw.decode("utf-8"))
     except UnicodeDecodeError as exc:
-        raise InputError(f"{p}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+        raise InputError(f"{named}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{p}: not valid TOML: {exc}") from None
+        raise InputError(f"{named}: not valid TOML: {show_path(str(exc))}") from None
+    except (ValueError, RecursionError) as exc:
+        # tomllib's own limits: integers past Python's 4300-digit conversion
+        # limit (ValueError) and tables nested too deep for the parser.
+        what = "nested too deep" if isinstance(exc, RecursionError) else show_path(str(exc))
+        raise InputError(f"{named}: not valid TOML: {what}") from None
     return parse_mission(data, source=str(p), default_name=p.stem)
 
 
@@ -431,4 +403,3 @@ def example_mission() -> Mission:
         gores=GoreSpec(count=100),
         ascent=AscentSpec(launch_altitude=0.0, steps=24),
     )
-

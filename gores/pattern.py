@@ -227,7 +227,8 @@ class _Edge:
 
 def _check_width_mode(width: object) -> str:
     if width not in WIDTH_MODES:
-        raise InputError(f"width = {width!r} is not a width mode; allowed values {WIDTH_MODES}")
+        raise InputError(f"width = {width!r} is not a width mode; allowed values {WIDTH_MODES}",
+                         key="width")
     return str(width)
 
 
@@ -259,7 +260,8 @@ def _choose_count(r_max: float, allowance: float, film_width: float, width: str)
     if room <= 0.0:
         raise InputError(
             f"film_width = {film_width!r} m leaves no room for two seam allowances of "
-            f"{allowance!r} m; allowed range (2*seam_allowance, inf) = ({2 * allowance:g}, inf) m")
+            f"{allowance!r} m; allowed range (2*seam_allowance, inf) = ({2 * allowance:g}, inf) m",
+            key="film_width")
     def fits(m: int) -> bool:
         return 2.0 * (_half_width_factor(m, width) * r_max + allowance) <= film_width
 
@@ -267,7 +269,8 @@ def _choose_count(r_max: float, allowance: float, film_width: float, width: str)
         narrowest = 2.0 * (_half_width_factor(MAX_GORES, width) * r_max + allowance)
         raise InputError(
             f"film_width = {film_width!r} m is out of range: the gores would have to number "
-            f"more than {MAX_GORES}; allowed range [{narrowest:.6g}, inf) m for this balloon")
+            f"more than {MAX_GORES}; allowed range [{narrowest:.6g}, inf) m for this balloon",
+            key="film_width")
     if width == "arc":
         n = math.ceil(2.0 * math.pi * r_max / room)
     else:
@@ -391,7 +394,8 @@ def cut_gores(
     last = math.floor(s_apex / spacing)
     if last - first + 1 > MAX_STATIONS:
         raise InputError(f"station_spacing = {spacing!r} m gives more than {MAX_STATIONS} "
-                         f"stations; allowed range [{length / MAX_STATIONS:g}, inf) m")
+                         f"stations; allowed range [{length / MAX_STATIONS:g}, inf) m",
+                         key="station_spacing")
     marks = spacing * np.arange(first, last + 1, dtype=float)
     station_s = _fine_grid([marks], s_base, s_apex)
     grid = _fine_grid([s, np.linspace(s_base, s_apex, n_out), marks, [s_rmax]], s_base, s_apex)
@@ -403,9 +407,11 @@ def cut_gores(
         hpp = k * edge.d2r(dense)
         limit = float(np.min(np.hypot(1.0, k * edge.dr(dense))[hpp > 0] ** 3 / hpp[hpp > 0]))
         raise InputError(f"seam_allowance = {a!r} m folds the offset edge over where the "
-                         f"edge curves inward; allowed range [0, {limit:g}) m")
+                         f"edge curves inward; allowed range [0, {limit:g}) m",
+                         key="seam_allowance")
     if x_all[-1] < s_base or x_all[0] > s_apex:
-        raise InputError(f"seam_allowance = {a!r} m is too large for a gore {length:g} m long")
+        raise InputError(f"seam_allowance = {a!r} m is too large for a gore {length:g} m long",
+                         key="seam_allowance")
     t0 = s_base if x_all[0] >= s_base else float(edge.solve_x(np.array([s_base]), grid, x_all)[0])
     t1 = s_apex if x_all[-1] <= s_apex else float(edge.solve_x(np.array([s_apex]), grid, x_all)[0])
     st_t = edge.solve_x(np.clip(station_s, x_all[0], x_all[-1]), grid, x_all)

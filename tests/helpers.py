@@ -44,21 +44,43 @@ def read_reference_floats(name: str) -> list[dict[str, float]]:
 
 # -- mission files and dicts ---------------------------------------------------------------------
 
+#: A complete entry of each optional table, for setting one of its keys alone.
+COMPLETE_TABLES: dict[str, dict[str, object]] = {
+    "caps[]": {"length": 10.0, "areal_density": 0.019},
+    "tapes": {"linear_density": 0.006, "strength": 1800.0},
+}
+
+
+def key_as_shown(path: str) -> str:
+    """How a message names a documented key set by :func:`with_key`: the first entry
+    of an array of tables (``caps[].length`` -> ``caps[1].length``)."""
+    return path.replace("[]", "[1]")
+
+
 def with_key(base: dict, path: str, value: object, *, drop: str | None = None) -> dict:
     """A deep copy of the mission dict ``base`` with ``path`` (dotted) set to ``value``.
 
-    ``path`` is ``"section.key"`` or a top-level ``"key"``. ``drop`` (dotted too)
-    is removed first if present, e.g. a key that excludes the one being set.
+    ``path`` is ``"section.key"`` or a top-level ``"key"``; a key of an optional
+    table (``"tapes.strength"``, ``"caps[].length"`` for the first cap) brings a
+    complete valid table along (:data:`COMPLETE_TABLES`) if ``base`` has none.
+    ``drop`` (dotted too) is removed first if present, e.g. a key that excludes
+    the one being set.
     """
     data = copy.deepcopy(base)
     if drop is not None:
         sec, _, key = drop.partition(".")
         data.get(sec, {}).pop(key, None)
     sec, _, key = path.partition(".")
-    if key:
-        data.setdefault(sec, {})[key] = value
-    else:
+    if not key:
         data[sec] = value
+    elif sec.endswith("[]"):
+        entries = data.setdefault(sec[:-2], [])
+        if not entries:
+            entries.append(dict(COMPLETE_TABLES[sec]))
+        entries[0][key] = value
+    else:
+        table = data.setdefault(sec, dict(COMPLETE_TABLES.get(sec, {})))
+        table[key] = value
     return data
 
 

@@ -36,7 +36,7 @@ from export.cli import EXIT_INPUT, main
 from export.job import run_job
 from export.mission import MISSION_KEYS, KeySpec, load_mission, parse_mission
 from gores import cut_gores
-from tests.helpers import LIGHT, assert_one_line, with_key
+from tests.helpers import LIGHT, assert_one_line, key_as_shown, with_key
 
 # -- helpers -------------------------------------------------------------------------------------
 
@@ -63,12 +63,19 @@ def _toml_value(v: object) -> str:
 
 
 def mission_text(data: dict) -> str:
-    """A mission dict as TOML text (top-level keys first, then one [table] per section)."""
-    lines = [f"{k} = {_toml_value(v)}" for k, v in data.items() if not isinstance(v, dict)]
+    """A mission dict as TOML text (top-level keys first, then one [table] per section,
+    and one [[table]] per entry of an array of tables)."""
+    def tables(v: object) -> bool:
+        return isinstance(v, dict) or (isinstance(v, list) and bool(v)
+                                       and all(isinstance(e, dict) for e in v))
+
+    lines = [f"{k} = {_toml_value(v)}" for k, v in data.items() if not tables(v)]
     for sec, table in data.items():
-        if isinstance(table, dict):
-            lines.append(f"[{sec}]")
-            lines += [f"{k} = {_toml_value(v)}" for k, v in table.items()]
+        if tables(table):
+            for entry, head in ([(table, f"[{sec}]")] if isinstance(table, dict)
+                                else [(e, f"[[{sec}]]") for e in table]):
+                lines.append(head)
+                lines += [f"{k} = {_toml_value(v)}" for k, v in entry.items()]
     return "\n".join(lines) + "\n"
 
 
@@ -82,7 +89,19 @@ def base_mission() -> dict:
 #: Keys that exclude each other: setting one removes the other from the base mission.
 EXCLUSIVE = {"gores.count": "gores.film_width", "gores.film_width": "gores.count"}
 #: A valid value for keys that have neither a default nor a value in the light example.
-GOOD_FALLBACK = {"float.specific_buoyancy": 0.1556, "gores.count": 60}
+GOOD_FALLBACK = {"float.specific_buoyancy": 0.1556, "gores.count": 60,
+                 "envelope.film_strength": 2.0e7, "caps[].length": 10.0,
+                 "caps[].areal_density": 0.019, "tapes.linear_density": 0.006,
+                 "tapes.strength": 1800.0}
+
+
+def mission_value(m, path: str) -> object:
+    """The value of a documented key (``caps[].length``: of the first cap) in a Mission."""
+    sec, _, key = path.partition(".")
+    table = getattr(m, sec.removesuffix("[]"))
+    if sec.endswith("[]"):
+        table = table[0]
+    return getattr(table, key)
 
 
 def with_value(path: str, value: object, data: dict | None = None) -> dict:
@@ -131,7 +150,7 @@ NUMERIC_KEYS: list[KeySpec] = [k for k in MISSION_KEYS if k.type in ("number", "
 
 def zero_allowed(spec: KeySpec) -> bool:
     """Whether 0 is inside the documented range (``>= 0`` or ``[0, ...``)."""
-    return spec.allowed.replace(" ", "").startswith((">=0", "[0"))
+    return spec.allowed.replace(" ", "").startswith((">=0", "[0,"))
 
 
 def _bad_values(spec: KeySpec) -> list[tuple[str, object]]:
@@ -169,8 +188,7 @@ def test_control_a_good_value_of_each_key_loads(spec, tmp_path):
     fails because of the bad value alone."""
     good = good_value(spec)
     m = load_mission(write_mission(tmp_path, with_value(spec.path, good)))
-    sec, _, key = spec.path.partition(".")
-    assert getattr(getattr(m, sec), key) == good
+    assert mission_value(m, spec.path) == good
     assert m.payload.mass == 100.0
 
 
@@ -182,14 +200,13 @@ def test_zero_is_accepted_where_the_range_includes_it(spec, tmp_path):
     if spec.path == "ascent.launch_altitude":
         data["float"]["altitude"] = 30000.0
     m = load_mission(write_mission(tmp_path, data))
-    sec, _, key = spec.path.partition(".")
-    assert getattr(getattr(m, sec), key) == 0
+    assert mission_value(m, spec.path) == 0
 
 
 @pytest.mark.parametrize("spec, value", NUMERIC_CASES)
 def test_bad_numeric_key(spec, value, tmp_path, capsys):
     design_case(tmp_path, with_value(spec.path, value), capsys,
-                f"{spec.path} = {value!r}", "allowed")
+                f"{key_as_shown(spec.path)} = {value!r}", "allowed")
 
 
 # -- balloon shape: Sigma and tau ----------------------------------------------------------------
@@ -321,7 +338,7 @@ def test_bad_mission_value(path, value, words, tmp_path, capsys):
 def test_missing_required_key(tmp_path, capsys):
     data = base_mission()
     del data["payload"]["mass"]
-    design_case(tmp_path, data, capsys, "payload.mass", "missing", "required", "> 0")
+    design_case(tmp_path, data, capsys, "payload.mass", "missing", "required", "(0, 100000]")
 
 
 def test_count_and_film_width_both_given(tmp_path, capsys):
@@ -384,17 +401,18 @@ def _job_error(argv: list[str]) -> tuple[int, str]:
 
 
 def test_apex_fitting_wider_than_the_balloon(tmp_path, capsys):
-    """The mission range (>= 0) cannot know the balloon's radius: cut_gores finds it."""
-    data = with_value("gores.apex_fitting_radius", 500.0)
+    """The mission range ([0, 50] m) cannot know the balloon's radius: cut_gores finds it."""
+    data = with_value("gores.apex_fitting_radius", 45.0)
     parse_mission(data)  # accepted by the mission file: the job must catch it
-    line = design_case(tmp_path, data, capsys, "apex_fitting_radius = 500.0", "allowed range")
+    line = design_case(tmp_path, data, capsys, "apex_fitting_radius = 45.0", "allowed range")
     assert "[0, " in line and ") m" in line  # [0, r_max) m
 
 
 def test_base_fitting_wider_than_the_balloon_via_run_job(tmp_path):
-    mission = parse_mission(with_value("gores.base_fitting_radius", 500.0))
+    mission = parse_mission(with_value("gores.base_fitting_radius", 45.0))
     out = tmp_path / "out"
-    with pytest.raises(InputError, match=r"base_fitting_radius = 500\.0 .*allowed range \[0, "):
+    with pytest.raises(InputError,
+                       match=r"gores.base_fitting_radius = 45\.0 .*allowed range \[0, "):
         run_job(mission, out)
     assert_nothing_written(out)
 
@@ -480,7 +498,7 @@ def _process(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
 @pytest.mark.parametrize("args_of, words", [
     pytest.param(lambda t: ["design", str(write_mission(t, with_value("payload.mass", math.nan))),
                             "--out", str(t / "out")],
-                 ["payload.mass = nan", "allowed range (0, inf) kg"], id="design-mass-nan"),
+                 ["payload.mass = nan", "allowed range (0, 100000] kg"], id="design-mass-nan"),
     pytest.param(lambda t: ["design", str(write_mission(t, "[payload\n")), "--out",
                             str(t / "out")], ["not valid TOML"], id="design-broken-toml"),
     pytest.param(lambda t: ["shape", "--sigma", "0.5", "--tau", "0.9", "--plot",

@@ -12,7 +12,6 @@ Tests marked ``xfail(strict=True)`` would be known bugs (the reason says which).
 
 from __future__ import annotations
 
-import dataclasses
 import errno
 import os
 import shutil
@@ -46,9 +45,9 @@ TMP_GLOB = ".*.tmp"
 
 def _light(steps: int = 3, mass: float | None = None):
     m = load_mission(LIGHT)
-    m = dataclasses.replace(m, ascent=dataclasses.replace(m.ascent, steps=steps))
+    m = m.with_values(ascent__steps=steps)
     if mass is not None:
-        m = dataclasses.replace(m, payload=dataclasses.replace(m.payload, mass=mass))
+        m = m.with_values(payload__mass=mass)
     return m
 
 

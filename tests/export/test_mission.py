@@ -4,17 +4,19 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
 from envelope import atmosphere
 from envelope.errors import InputError
 from envelope.sizing import shape_factor
 from export import mission as mi
-from tests.helpers import EXAMPLES, LIGHT, with_key
+from tests.helpers import EXAMPLES, LIGHT, key_as_shown, with_key
 
 EXAMPLE_FILES = sorted(EXAMPLES.glob("*.toml"))
 
@@ -44,19 +46,28 @@ MINIMAL = {"payload": {"mass": 100.0}, "envelope": {"areal_density": 0.02},
 
 # key path -> values that must be rejected (besides NaN and +-inf for numbers)
 BAD_VALUES: dict[str, list[object]] = {
-    "payload.mass": [0.0, -1.0],
-    "envelope.areal_density": [0.0, -0.02],
+    "payload.mass": [0.0, -1.0, 2e5],
+    "envelope.areal_density": [0.0, -0.02, 1.5],
+    "envelope.film_density": [0.0, 50.0, 6000.0],
+    "envelope.film_strength": [0.0, -1.0, 1e11],
+    "caps[].length": [0.0, -1.0, 1001.0],
+    "caps[].areal_density": [0.0, -0.01, 2.0],
+    "tapes.linear_density": [0.0, -0.001, 2.0],
+    "tapes.strength": [0.0, -5.0, 1e8],
     "float.altitude": [0.0, -10.0, 86_000.1, 1e6],
     "float.superheat": [-0.5, 101.0],
     "float.specific_buoyancy": [0.0, -0.05, 13.0],
     "gores.count": [2, 0, -5, 3.5],
     "gores.film_width": [0.0, -2.6, 0.02],
-    "gores.seam_allowance": [-0.001],
+    "gores.seam_allowance": [-0.001, 0.6],
+    "gores.apex_end_allowance": [-0.01, 5.5],
+    "gores.base_end_allowance": [-0.01, 5.5],
     "gores.apex_fitting_radius": [-0.1],
     "gores.base_fitting_radius": [-0.1],
-    "gores.station_spacing": [0.0, -1.0],
+    "gores.station_spacing": [0.0, -1.0, 0.001, 5e-324],
     "ascent.launch_altitude": [-1.0, 30_000.0, 31_000.0],
     "ascent.steps": [1, 0, -3, 2.5, 100_000],
+    "ascent.free_lift": [-0.1, 1.01],
 }
 NUMERIC = [k.path for k in mi.MISSION_KEYS if k.type in ("number", "integer")]
 
@@ -109,11 +120,16 @@ def test_defaults_of_minimal_mission() -> None:
     assert m.float.design_buoyancy() == atmosphere.specific_buoyancy(30000.0, "helium")
     assert m.gores == mi.GoreSpec()
     assert m.gores.count is None and m.gores.film_width == mi.DEFAULT_FILM_WIDTH
-    assert m.ascent == mi.AscentSpec(0.0, 24)
+    assert m.ascent == mi.AscentSpec(launch_altitude=0.0, steps=24)
+    assert m.caps == () and m.tapes is None and m.revision == "1"
     for spec in mi.MISSION_KEYS:  # documented defaults are the real defaults
         sec, _, key = spec.path.partition(".")
+        if spec.table:  # keys of optional tables: their tables' own defaults
+            continue
         if key and not spec.required and spec.default is not None:
             assert getattr(getattr(m, sec), key) == spec.default, spec.path
+        elif not key and spec.default is not None:
+            assert getattr(m, sec) == spec.default, spec.path
 
 
 def test_hydrogen_and_superheat() -> None:
@@ -161,7 +177,8 @@ def test_unknown_nested_table_and_section_not_a_table() -> None:
 @pytest.mark.parametrize("path", NUMERIC)
 @pytest.mark.parametrize("value", ["12", True, False, [1.0], {"v": 1.0}])
 def test_wrong_type_for_number(path: str, value: object) -> None:
-    with pytest.raises(InputError, match=rf"{path} = .* wrong type; expected a TOML"):
+    shown = re.escape(key_as_shown(path))
+    with pytest.raises(InputError, match=rf"{shown} = .* wrong type; expected a TOML"):
         mi.parse_mission(with_key(MINIMAL, path, value))
 
 
@@ -175,14 +192,15 @@ def test_wrong_type_for_string(path: str, value: object) -> None:
 @pytest.mark.parametrize("path", NUMERIC)
 @pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
 def test_non_finite_numbers_rejected(path: str, value: float) -> None:
-    with pytest.raises(InputError, match=rf"{path} = .*allowed"):
+    with pytest.raises(InputError, match=rf"{re.escape(key_as_shown(path))} = .*allowed"):
         mi.parse_mission(with_key(MINIMAL, path, value))
 
 
 @pytest.mark.parametrize("path,value", [(p, v) for p, vs in BAD_VALUES.items() for v in vs])
 def test_out_of_range_names_key_and_range(path: str, value: object) -> None:
     # a number out of range, or a non-whole number for an integer key (a type error)
-    with pytest.raises(InputError, match=rf"{path} = .*allowed(: | range [\[(])"):
+    shown = re.escape(key_as_shown(path))
+    with pytest.raises(InputError, match=rf"{shown} = .*allowed(: | range [\[(])"):
         mi.parse_mission(with_key(MINIMAL, path, value))
 
 
@@ -266,8 +284,84 @@ def test_example_mission_is_valid_and_plausible() -> None:
 
 def test_specs_are_frozen_and_validate_directly() -> None:
     m = mi.example_mission()
-    with pytest.raises(AttributeError):
+    with pytest.raises(ValidationError, match="frozen"):
         m.payload.mass = 5.0  # type: ignore[misc]
-    with pytest.raises(InputError, match="payload.mass"):
+    with pytest.raises(ValidationError, match="mass"):
         mi.PayloadSpec(mass=-1.0)
     assert isinstance(mi.PayloadSpec(mass=10).mass, float)
+
+
+def test_readme_key_table_is_the_schema() -> None:
+    """The README's mission-key table is generated from the schema, not kept by hand."""
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    assert mi.mission_keys_markdown() in readme
+
+
+CAPPED = {**MINIMAL, "caps": [{"length": 40.0, "areal_density": 0.019},
+                              {"length": 12.0, "areal_density": 0.019}],
+          "tapes": {"linear_density": 0.006, "strength": 1800.0}}
+
+
+def test_caps_and_tapes_tables() -> None:
+    m = mi.parse_mission(CAPPED)
+    assert [c.length for c in m.caps] == [40.0, 12.0]
+    assert m.tapes == mi.TapeSpec(linear_density=0.006, strength=1800.0)
+    assert mi.parse_mission(m.to_dict()) == m
+    only_weight = mi.parse_mission(with_key(MINIMAL, "tapes", {"linear_density": 0.004}))
+    assert only_weight.tapes.strength is None
+
+
+@pytest.mark.parametrize("edit,words", [
+    (lambda d: d["caps"][1].update(length=-1.0), "caps[2].length = -1.0 is out of range"),
+    (lambda d: d["caps"][0].pop("areal_density"), "caps[1].areal_density is missing"),
+    (lambda d: d["caps"][0].update(colour=1), "caps[1].colour is not a mission key"),
+    (lambda d: d.update(caps={"length": 3.0}), "caps = {'length': 3.0} must be an array of"),
+    (lambda d: d["tapes"].pop("linear_density"), "tapes.linear_density is missing"),
+    (lambda d: d["tapes"].update(strength=0.0), "tapes.strength = 0.0 is out of range"),
+    (lambda d: d.update(caps=[{"length": 1.0, "areal_density": 0.01}] * 9),
+     "caps has 9 entries; allowed: at most 8"),
+])
+def test_caps_and_tapes_errors_name_the_entry(edit, words) -> None:
+    data = copy.deepcopy(CAPPED)
+    edit(data)
+    with pytest.raises(InputError, match=re.escape(words)) as info:
+        mi.parse_mission(data)
+    assert info.value.key is not None and info.value.key in str(info.value)
+
+
+@pytest.mark.parametrize("path,value,shown", [
+    ("payload.mass", 10**400, "payload.mass = 1.00000e+400 (an integer) is out of range"),
+    ("name", "a\nb", "name = 'a\\nb' is not allowed"),
+    ("name", "x" * 101, "is not allowed; allowed: non-empty, printable, at most 100"),
+    ("revision", "", "revision = '' is not allowed"),
+    ("gores.seam_allowance", 1e300, "gores.seam_allowance = 1e+300 is out of range"),
+    ("gores.seam_allowance", 9223372036854775808, "allowed range [0, 0.5] m"),
+    ("gores.station_spacing", 5e-324, "gores.station_spacing = 5e-324 is out of range"),
+    ("ascent.free_lift", 1.5, "ascent.free_lift = 1.5 is out of range; allowed range [0, 1]"),
+])
+def test_every_key_has_a_physical_range(path, value, shown) -> None:
+    if path == "name" and value == "a\\nb":
+        value = "a\nb"
+    with pytest.raises(InputError) as info:
+        mi.parse_mission(with_key(MINIMAL, path, value))
+    text = str(info.value)
+    assert shown in text and "\n" not in text.replace("\\n", "") and len(text) < 300
+    assert info.value.key == path
+
+
+def test_messages_escape_control_characters_in_keys(tmp_path: Path) -> None:
+    f = tmp_path / "esc.toml"
+    f.write_text('[payload]\nmass = 1.0\n"we\\u001b[31mird" = 1\n')
+    with pytest.raises(InputError) as info:
+        mi.load_mission(f)
+    text = str(info.value)
+    assert "\x1b" not in text and "payload.we\\x1b[31mird is not a mission key" in text
+
+
+def test_with_values_returns_a_new_checked_mission() -> None:
+    m = mi.example_mission()
+    edited = m.with_values(ascent__steps=3, payload__mass=50.0)
+    assert edited.ascent.steps == 3 and edited.payload.mass == 50.0
+    assert m.ascent.steps == 24 and edited.gores == m.gores and edited.name == m.name
+    with pytest.raises(InputError, match=r"ascent.steps = 1 is out of range"):
+        m.with_values(ascent__steps=1)

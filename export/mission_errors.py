@@ -1,0 +1,230 @@
+"""What the mission schema says about itself: the key table and the error messages.
+
+Both are derived from the pydantic models of :mod:`export.mission`, so the
+documented keys, their ranges and the messages can never disagree with the
+checks. A message is one line that names the key path as the file spells it
+(``gores.count``, ``caps[2].length``), the value and the allowed range; every
+piece of user text in it is escaped, so a newline or an escape sequence in a
+key, a value or a path cannot split the line or reach the terminal.
+"""
+
+from __future__ import annotations
+
+import math
+import typing
+from dataclasses import dataclass
+from typing import Any
+
+import annotated_types as at
+from pydantic import BaseModel, ValidationError
+from pydantic_core import PydanticUndefined
+
+from envelope.errors import InputError
+from envelope.validate import range_text
+
+#: Longest integer shown in full in a message.
+_MAX_DIGITS = 20
+#: Longest string value shown in full in a message.
+_MAX_TEXT = 60
+
+
+@dataclass(frozen=True)
+class KeySpec:
+    """One documented mission-file key.
+
+    ``path`` is dotted (``"gores.count"``, ``"caps[].length"`` for a key of
+    every ``[[caps]]`` entry); ``type`` is the TOML type (``"string"``,
+    ``"number"`` = integer or float, ``"integer"``); ``unit`` is SI (``""`` if
+    none); ``default`` is used when the key is absent (``None``: required if
+    ``required``, else "not set"); ``allowed`` is the range in words;
+    ``table`` names the optional table the key belongs to (``"[tapes]"``), or
+    ``""`` for keys of the mission and its always-present tables.
+    """
+
+    path: str
+    type: str
+    unit: str
+    default: object
+    allowed: str
+    meaning: str
+    required: bool = False
+    table: str = ""
+
+
+def show(value: object) -> str:
+    """A user-supplied value for a one-line message: escaped, and short."""
+    if isinstance(value, bool):
+        return repr(value)
+    if isinstance(value, int):
+        digits = str(abs(value))
+        if len(digits) > _MAX_DIGITS:
+            sign = "-" if value < 0 else ""
+            return f"{sign}{digits[0]}.{digits[1:6]}e+{len(digits) - 1} (an integer)"
+        return repr(value)
+    if isinstance(value, str):
+        text = value if len(value) <= _MAX_TEXT else value[:_MAX_TEXT] + "..."
+        return repr(text)
+    text = repr(value)
+    return text if len(text) <= _MAX_TEXT else text[:_MAX_TEXT] + "..."
+
+
+def show_path(text: str) -> str:
+    """A path or a library's message for a one-line message: non-printables escaped."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+# -- the schema as a table of keys ---------------------------------------------------------------
+
+def _table_of(annotation: Any) -> tuple[type[BaseModel] | None, str]:
+    """The table model inside a field's annotation and how it is held: ``""``
+    (always), ``"optional"`` (``X | None``) or ``"array"`` (``tuple[X, ...]``)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation, ""
+    args = typing.get_args(annotation)
+    origin = typing.get_origin(annotation)
+    models = [a for a in args if isinstance(a, type) and issubclass(a, BaseModel)]
+    if not models:
+        return None, ""
+    return models[0], ("array" if origin is tuple else "optional")
+
+
+def _toml_type(annotation: Any) -> str:
+    args = [a for a in typing.get_args(annotation) if a is not type(None)]
+    base = args[0] if typing.get_origin(annotation) is not typing.Literal and args else annotation
+    if typing.get_origin(base) is typing.Annotated:
+        base = typing.get_args(base)[0]
+    if base is int:
+        return "integer"
+    if base is float:
+        return "number"
+    return "string"
+
+
+def _bounds(field: Any) -> tuple[float, float, bool, bool]:
+    low, high, low_open, high_open = -math.inf, math.inf, False, False
+    for m in field.metadata:
+        if isinstance(m, at.Gt):
+            low, low_open = float(m.gt), True
+        elif isinstance(m, at.Ge):
+            low = float(m.ge)
+        elif isinstance(m, at.Lt):
+            high, high_open = float(m.lt), True
+        elif isinstance(m, at.Le):
+            high = float(m.le)
+    return low, high, low_open, high_open
+
+
+def _allowed(field: Any, kind: str) -> str:
+    extra = field.json_schema_extra or {}
+    if "allowed" in extra:
+        return extra["allowed"]
+    if typing.get_origin(field.annotation) is typing.Literal:
+        return " or ".join(typing.get_args(field.annotation))
+    if kind == "string":
+        return "non-empty, printable, at most 100 characters"
+    low, high, low_open, high_open = _bounds(field)
+    if kind == "integer":
+        return f"[{low:g}, {high:g}]"
+    return range_text(low, high, low_open, high_open, "")
+
+
+def key_specs(model: type[BaseModel], prefix: str = "", table: str = "") -> tuple[KeySpec, ...]:
+    """Every key of ``model`` and its tables, in declaration order."""
+    out: list[KeySpec] = []
+    for name, field in model.model_fields.items():
+        sub, held = _table_of(field.annotation)
+        path = f"{prefix}{name}"
+        if sub is not None:
+            inner = {"array": f"[[{path}]]", "optional": f"[{path}]"}.get(held, table)
+            out += key_specs(sub, f"{path}[]." if held == "array" else f"{path}.", inner)
+            continue
+        kind = _toml_type(field.annotation)
+        required = field.default is PydanticUndefined and field.default_factory is None
+        extra = field.json_schema_extra or {}
+        out.append(KeySpec(path, kind, extra.get("unit", ""),
+                           None if required else field.default, _allowed(field, kind),
+                           field.description or "", required, table))
+    return tuple(out)
+
+
+# -- validation errors as one line ---------------------------------------------------------------
+
+def _path(section: str, loc: tuple[Any, ...]) -> str:
+    parts = [section] if section else []
+    for piece in loc:
+        if isinstance(piece, int):
+            parts[-1] = f"{parts[-1].removesuffix('[]')}[{piece + 1}]"
+        else:
+            parts.append(show_path(str(piece)))
+    return ".".join(parts)
+
+
+def _model_at(model: type[BaseModel], section: str, loc: tuple[Any, ...]) -> Any:
+    """The (model, field) that ``loc`` points at, or (model, None) for a table."""
+    field = None
+    for piece in loc:
+        if isinstance(piece, int):
+            continue
+        field = model.model_fields.get(piece) if model is not None else None
+        if field is None:
+            return model, None
+        sub, _ = _table_of(field.annotation)
+        if sub is None:
+            return model, field
+        model = sub
+    return model, field
+
+
+def _spec_of(path: str, specs: dict[str, KeySpec]) -> KeySpec | None:
+    import re
+
+    return specs.get(re.sub(r"\[\d+\]", "[]", path))
+
+
+def first_error(exc: ValidationError, model: type[BaseModel], section: str = "") -> InputError:
+    """The first of pydantic's errors as one :class:`InputError` line naming the key."""
+    root = model if not section else None
+    specs = {k.path: k for k in key_specs(model, f"{section}." if section else "")}
+    err = exc.errors(include_url=False)[0]
+    loc, kind, value = tuple(err["loc"]), err["type"], err.get("input")
+    ctx = err.get("ctx") or {}
+    path = _path(section, loc)
+    if kind == "mission_rule":
+        return InputError(ctx["message"], key=ctx["key"])
+    parent_model, field = _model_at(root or model, section, loc[:-1] if loc else loc)
+    if kind == "extra_forbidden":
+        parent = path.rsplit(".", 1)[0] if "." in path else ""
+        allowed = ", ".join(parent_model.model_fields) if parent_model else ""
+        where = f"allowed keys in [{parent}]: " if parent else "allowed top-level keys: "
+        return InputError(f"{path} is not a mission key; {where}{allowed}", key=path)
+    spec = _spec_of(path, specs)
+    if spec is None:  # a whole table: missing, or not a table
+        sub_model, _ = _model_at(root or model, section, loc)
+        if kind == "missing" and sub_model is not None:
+            first = next(k for k in key_specs(sub_model, f"{path}.") if k.required)
+            return InputError(f"{first.path} is missing; it is required ({first.unit}, "
+                              f"{first.allowed}): {first.meaning}", key=first.path)
+        shape = "an array of tables [[caps]]" if kind == "tuple_type" else f"a table [{path}]"
+        if kind == "too_long":
+            return InputError(f"{path} has {len(value)} entries; allowed: at most "
+                              f"{ctx.get('max_length')}", key=path)
+        return InputError(f"{path} = {show(value)} must be {shape}", key=path)
+    unit = f" {spec.unit}" if spec.unit else ""
+    if kind == "missing":
+        return InputError(f"{path} is missing; it is required "
+                          f"({spec.unit}, {spec.allowed}): {spec.meaning}", key=path)
+    rng = f"allowed range {spec.allowed}{unit}"
+    if kind == "finite_number":
+        return InputError(f"{path} = {show(value)} is not finite; {rng}", key=path)
+    if kind.startswith(("greater_than", "less_than")):
+        return InputError(f"{path} = {show(value)} is out of range; {rng}", key=path)
+    if spec.type == "string" and isinstance(value, str):
+        return InputError(f"{path} = {show(value)} is not allowed; allowed: {spec.allowed}",
+                          key=path)
+    is_int = isinstance(value, int) and not isinstance(value, bool)
+    if spec.type == "number" and is_int:  # an integer too large for a float
+        return InputError(f"{path} = {show(value)} is out of range; {rng}", key=path)
+    if spec.type == "integer" and isinstance(value, float):
+        return InputError(f"{path} = {show(value)} is not a whole number; {rng}", key=path)
+    return InputError(f"{path} = {show(value)} has the wrong type; expected a TOML "
+                      f"{spec.type}, allowed: {spec.allowed}{unit}", key=path)
