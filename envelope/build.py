@@ -73,7 +73,7 @@ class EnvelopeBuild:
             object.__setattr__(self, "n_tapes", check_int("gores.count", self.n_tapes, 3))
         elif self.tape_linear_density is not None:
             raise InputError("gores.count is needed with tapes (one tape per gore seam); "
-                             "allowed range [3, inf)")
+                             "allowed range [3, inf)", key="gores.count")
 
     @property
     def has_tapes(self) -> bool:

@@ -19,9 +19,11 @@ from pathlib import Path
 
 import numpy as np
 
+from envelope.build import EnvelopeBuild
 from envelope.errors import InputError
 from envelope.loads import LoadTable, load_table, load_tables
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
+from envelope.stress import FilmStress, critical_figures
 from gores import GorePattern, cut_gores
 
 from .atomic import write_files
@@ -30,7 +32,7 @@ from .dxf import dxf_text
 from .mesh import display_meridian, revolve
 from .meshfiles import glb_bytes, stl_bytes
 from .mission import Mission
-from .plots import gore_png, profiles_png, tendon_load_png
+from .plots import gore_png, profiles_png, stress_png, tendon_load_png
 from .report import report_markdown
 from .svg import svg_text
 from .tables import ascent_table_csv, load_table_csv, load_tables_json, load_tables_markdown
@@ -103,12 +105,47 @@ def _make_folder(out: Path) -> None:
         raise InputError(f"output folder {str(out)!r} cannot be created: {exc.strerror}") from exc
 
 
-def size_mission(mission: Mission) -> SizedBalloon:
-    """The sized design shape of a mission."""
+def envelope_build(mission: Mission, n_gores: int | None) -> EnvelopeBuild:
+    """The mission's caps, tapes and film properties; tapes only once the gore count is known."""
+    env, tapes = mission.envelope, mission.tapes
+    with_tapes = tapes is not None and n_gores is not None
+    return EnvelopeBuild(
+        caps=tuple((c.length, c.areal_density) for c in mission.caps),
+        tape_linear_density=tapes.linear_density if with_tapes else None,
+        tape_strength=tapes.strength if tapes is not None else None,
+        n_tapes=n_gores if with_tapes else None,
+        film_density=env.film_density, film_strength=env.film_strength)
+
+
+def _size(mission: Mission, build: EnvelopeBuild) -> SizedBalloon:
     fl = mission.float
     return size_balloon(mission.payload.mass, mission.envelope.areal_density,
                         float_altitude=fl.altitude, gas=fl.gas, superheat=fl.superheat,
-                        specific_buoyancy=fl.specific_buoyancy)
+                        specific_buoyancy=fl.specific_buoyancy, build=build)
+
+
+def size_mission(mission: Mission) -> SizedBalloon:
+    """The sized design shape of a mission, with its caps and tapes.
+
+    The tapes' weight needs the gore count; chosen from the film width, that
+    count depends on the shape: size, cut, and size again until it settles.
+    """
+    n = mission.gores.count
+    balloon = _size(mission, envelope_build(mission, n))
+    if mission.tapes is None or n is not None:
+        return balloon
+    for _ in range(_COUNT_ROUNDS):
+        n = cut_mission_gores(mission, balloon).count
+        if balloon.build.n_tapes == n:
+            return balloon
+        balloon = _size(mission, envelope_build(mission, n))
+    raise InputError(f"gores.film_width = {mission.gores.film_width:g} m: the gore count it "
+                     "gives does not settle with the tapes' weight; give gores.count",
+                     key="gores.film_width")
+
+
+#: Rounds of sizing and cutting for the gore count from the film width with tapes.
+_COUNT_ROUNDS = 4
 
 
 def cut_mission_gores(mission: Mission, balloon: SizedBalloon) -> GorePattern:
@@ -159,8 +196,10 @@ def run_job(
     floor = 1e-3 * balloon.diameter / 2.0
     frames = [(s.altitude, display_meridian(balloon.meridian(s.shape, stations), floor))
               for s in states]
-    design_table = load_table(balloon, n_tendons=n, stations=LOAD_STATIONS)
-    tables = load_tables(balloon, states, n_tendons=n, stations=LOAD_STATIONS)
+    fits = dict(base_fitting_radius=mission.gores.base_fitting_radius,
+                apex_fitting_radius=mission.gores.apex_fitting_radius)
+    design_table = load_table(balloon, n_tendons=n, stations=LOAD_STATIONS, **fits)
+    tables = load_tables(balloon, states, n_tendons=n, stations=LOAD_STATIONS, **fits)
     summary = job_summary(mission, balloon, states, tables, gores)
     family, labels = _family(states)
 
@@ -183,9 +222,16 @@ def run_job(
         "tendon_load.png": tendon_load_png(family, balloon.weight, balloon.length_scale, n,
                                            labels),
         "gore.png": gore_png(gores),
+        "stress.png": stress_png([tables[-1], tables[0]], ["float", "launch"],
+                                 [c.length for c in mission.caps]),
     }
-    products["balloon.usda"], products["balloon.usdc"] = usd_bytes(design_m, n, frames,
-                                                                    segments=n)
+    stress = [FilmStress(st.shape, balloon.build, balloon.areal_density, balloon.weight,
+                         balloon.length_scale, **fits).stress(balloon.meridian(st.shape,
+                                                                               stations).s)
+              for st in (AscentState(None, balloon.design, balloon), *states)]
+    products["balloon.usda"], products["balloon.usdc"] = usd_bytes(
+        design_m, n, frames, segments=n, film_stress=stress,
+        tape_strength=balloon.build.tape_strength, caps=[c.length for c in mission.caps])
     products["report.md"] = report_markdown(summary, states, tables,
                                             list(products)).encode("utf-8")
     _make_folder(out)
@@ -251,4 +297,7 @@ def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentSta
         "launch_volume_m3": states[0].volume,
         "ascent_steps": len(states),
     })
+    # The envelope as built: masses, and the critical tape and film figures over
+    # the float shape and every ascent altitude (the last state is the float shape).
+    out.update(critical_figures(balloon, tables))
     return out

@@ -8,7 +8,8 @@ with 6 decimals (1 um, 1 uN, 1 uPa, 1e-6 degree), ``-0.000000`` written as
 gore_width_m``; with an envelope build (SPEC section 10) also
 ``tape_safety_factor`` (with a tape strength), ``film_stress_resultant_N_per_m``,
 ``film_thickness_m``, ``film_stress_Pa`` and ``film_margin`` (with a film
-strength). A value that is not defined there (the film stress where r is
+strength); the thickness, of order 1e-5 m, with 10 decimals (0.1 nm). A
+value that is not defined there (the film stress where r is
 not above the fitting radius) is an empty field, never NaN.
 
 JSON (all shapes of one balloon)::
@@ -97,10 +98,14 @@ def _check_table(table: object, what: str = "table") -> LoadTable:
     return table
 
 
-def _fixed(x: float) -> str:
+#: Decimals of the columns that need more than DECIMALS.
+_COLUMN_DECIMALS = {"film_thickness": 10}
+
+
+def _fixed(x: float, decimals: int = DECIMALS) -> str:
     if not math.isfinite(x):
         return ""  # undefined there (film stress inside a fitting): an empty field
-    text = f"{x:.{DECIMALS}f}"
+    text = f"{x:.{decimals}f}"
     return text[1:] if text.startswith("-") and not text.strip("-0.") else text
 
 
@@ -130,8 +135,8 @@ def load_table_csv(table: LoadTable) -> str:
         If ``table`` is not a :class:`LoadTable`.
     """
     t = _check_table(table)
-    cols = [getattr(t, f) for f in t.column_fields]
-    rows = [[str(i + 1), *(_fixed(c[i]) for c in cols)] for i in range(t.n_stations)]
+    cols = [(getattr(t, f), _COLUMN_DECIMALS.get(f, DECIMALS)) for f in t.column_fields]
+    rows = [[str(i + 1), *(_fixed(c[i], k) for c, k in cols)] for i in range(t.n_stations)]
     return _csv(("station", *(_name(f) for f in t.column_fields)), rows)
 
 

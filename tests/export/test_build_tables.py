@@ -43,7 +43,8 @@ def test_csv_has_the_build_columns_and_blanks_where_undefined():
                 if math.isnan(v):
                     assert row[j] == ""
                 else:
-                    assert abs(float(row[j]) - v) <= HALF_ULP, (name, row[j], v)
+                    ulp = 5e-11 if name == "film_thickness_m" else HALF_ULP
+                    assert abs(float(row[j]) - v) <= ulp * (1 + 1e-9), (name, row[j], v)
 
 
 def test_json_nulls_where_undefined_and_reloads_exactly():
