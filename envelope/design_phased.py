@@ -1,10 +1,10 @@
 """The design shape with caps and load tapes: collocation in phases (SPEC section 10).
 
-Newton starts from the plain film's design shape (same Sigma), evaluated on
-the phased mesh; if it does not converge, the caps' and tapes' weights are
-brought in by continuation from zero. The phase layout is drawn for the
-cap edges at the solved length (they move with the unknown ``l``), and the
-shape re-solved on it when that layout differs from the starting one.
+Newton starts from the plain film's design shape (same Sigma, solved on the
+coarse start mesh), evaluated on the phased mesh; if it does not converge,
+the caps' and tapes' weights are brought in by continuation from zero. The
+phase layout is drawn for the cap edges of the plain film's length; each
+phase keeps that grading as the edges move with the unknown ``l``.
 """
 
 from __future__ import annotations
@@ -43,34 +43,19 @@ def solve_phased_design(sigma: float, weight: WeightModel,
     ConvergenceError
         Newton did not converge, also by continuation in the caps' weight.
     """
-    from .design import solve_design  # the plain film's shape starts this one
-
     start = time.perf_counter()
-    plain = solve_design(sigma, mesh=mesh if isinstance(mesh, MeshSpec) else _BASE)
-    l_guess = plain.length
-    if weight.longest_cap >= l_guess:
+    l_plain, plain_x = _plain_start(sigma)
+    if weight.longest_cap >= l_plain:
         # No phase below the cap: and a solve started beyond it may land on a
         # far-off branch that no continuation from the plain film reaches.
-        _too_long(weight, l_guess)
-    fixed = isinstance(mesh, PhaseLayout)
-    layout = mesh if fixed else layout_for(mesh, phase_bounds(weight, l_guess))
-    bounds = phase_bounds(weight, l_guess)
-    p = plain.sample(layout.mesh(bounds).point_t() * plain.length)
-    guess = np.concatenate((np.vstack((p.theta, p.Q, p.r, p.z)).T.ravel(), [l_guess]))
+        _too_long(weight, l_plain)
+    bounds = phase_bounds(weight, l_plain)
+    layout = mesh if isinstance(mesh, PhaseLayout) else layout_for(mesh, bounds)
+    # The plain film's coarse shape on this mesh's columns; the phases keep their
+    # grading wherever the edges end up, so the layout is drawn once.
+    x = plain_x(PhasedMeshSpec(layout, tuple(bounds.tolist())))
+    guess = np.concatenate((x.ravel(), [l_plain]))
     sol, ok, iters, res, steps = _solve_with_continuation(layout, sigma, weight, guess)
-    if ok and not fixed:
-        new = layout_for(mesh, phase_bounds(weight, float(sol[-1])))
-        if new != layout:
-            # Redraw the phases for the edges where they ended up, and re-solve there.
-            old_mesh = layout.mesh(phase_bounds(weight, float(sol[-1])))
-            x = old_mesh.evaluate(sol[:-1].reshape(-1, N_STATES).T,
-                                  new.mesh(phase_bounds(weight, float(sol[-1]))).point_t())
-            sol2, ok2, iters, res = _solve(new, sigma, weight, np.concatenate(
-                (x.T.ravel(), [sol[-1]])))
-            if ok2:
-                layout, sol = new, sol2
-            else:
-                ok = False
     length = float(sol[-1])
     if ok and weight.longest_cap >= length:
         _too_long(weight, length)
@@ -94,13 +79,31 @@ class CapTooLongError(InputError):
         self.length = length
 
 
+def _plain_start(sigma: float):
+    """The plain film's length and its states on any mesh's columns, shape (n_points, 4).
+
+    Solved on the coarse START_MESH (a few 1e-4 off: Newton's start, not its answer);
+    the full plain solve when the coarse one fails.
+    """
+    from .design import START_MESH, _prolongation, _solve_from, initial_guess, solve_design
+
+    coarse = START_MESH.systems()
+    sol, ok, _, _ = _solve_from(coarse, sigma, initial_guess(coarse.mesh, sigma))
+    if ok:
+        ns = N_STATES * coarse.mesh.n_points
+        states = sol[:ns].reshape(-1, N_STATES)
+        return float(sol[ns]), lambda spec: _prolongation(spec) @ states
+    plain = solve_design(sigma)
+
+    def on(spec: PhasedMeshSpec) -> np.ndarray:
+        p = plain.sample(spec.mesh().point_t() * plain.length)
+        return np.vstack((p.theta, p.Q, p.r, p.z)).T
+    return plain.length, on
+
+
 def _too_long(weight: WeightModel, length: float) -> None:
     raise CapTooLongError(f"cap length = {weight.longest_cap:.6g} is out of range; allowed "
                           f"(0, {length:.6g}) (the meridian length, units of lambda)", length)
-
-
-#: The base mesh behind a phase layout given directly (only its plain start shape).
-_BASE = MeshSpec(20, 4, 0.25, 1.0, 1.0)
 
 
 def _solve(layout: PhaseLayout, sigma: float, weight: WeightModel,
