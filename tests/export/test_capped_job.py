@@ -103,3 +103,13 @@ def test_a_cap_longer_than_the_meridian_exits_2_and_writes_nothing(tmp_path, cap
     assert_one_line(code, capsys.readouterr().err, EXIT_INPUT, "caps[0].length", "400",
                     "meridian length")
     assert not out.exists()
+
+
+def test_same_mission_same_bytes(job, tmp_path):
+    """A second run (warm caches, other folder) writes the very same bytes."""
+    from tests.helpers import snapshot
+
+    again = run_job(load_mission(CAPPED), tmp_path)
+    first = snapshot(job.files[0].parent)
+    assert sorted(first) == sorted(p.name for p in again.files)
+    assert first == snapshot(tmp_path)
