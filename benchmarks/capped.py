@@ -17,13 +17,14 @@ are capped over plain: how much the caps cost.
 
 Usage::
 
-    python -m benchmarks.capped [--repeat N] [--quick]
+    python -m benchmarks.capped [--repeat N] [--quick] [--out benchmarks/capped_results.md]
 """
 
 from __future__ import annotations
 
 import argparse
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -31,6 +32,7 @@ import numpy as np
 from envelope.ascent import solve_ascent_series
 from envelope.design import solve_design
 from envelope.weight import WeightModel
+from export.atomic import write_text
 
 from .common import environment_line, markdown_table, median, time_call
 
@@ -111,9 +113,13 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--quick", action="store_true", help="subsets, one repeat")
+    parser.add_argument("--out", type=Path, default=None, help="also write the report here")
     args = parser.parse_args(argv)
     result = run(repeat=args.repeat, quick=args.quick)
-    print(report(result))
+    text = report(result)
+    if args.out is not None:
+        write_text(args.out, text)
+    print(text)
     return result
 
 
