@@ -106,9 +106,10 @@ class LoadTable:
     area, design_area : float
         Surface area of this shape and of the design shape, m^2.
     gross_lift : float
-        ``tau*b_d*V``, N; equals ``payload_weight + film_weight``.
+        ``tau*b_d*V``, N; equals ``payload_weight + film_weight`` for a plain film,
+        ``payload_weight + envelope_weight`` with a build.
     film_weight : float
-        Envelope weight ``areal_density*g*design_area``, N.
+        Film weight ``areal_density*g*design_area``, N (the gore film alone with a build).
     apex_pressure : float
         Differential pressure at the apex, Pa.
     tendon_load_base, tendon_load_apex, tendon_load_max : float

@@ -163,6 +163,13 @@ def summary_text(result) -> str:
         f"at s = {s['max_tendon_load_s_m']:.2f} m",
         f"  {len(result.files)} files in {result.files[0].parent} ({result.seconds:.1f} s)",
     ]
+    if s.get("cap_mass_kg") or s.get("tape_mass_kg"):
+        lines.insert(-1, f"  envelope {s['envelope_mass_kg']:,.1f} kg: caps "
+                         f"{s['cap_mass_kg']:,.1f} kg, tapes {s['tape_mass_kg']:,.1f} kg")
+    if s.get("min_tape_safety_factor") is not None:
+        lines.insert(-1, f"  smallest tape safety factor {s['min_tape_safety_factor']:.2f} at "
+                         f"s = {s['min_tape_safety_factor_s_m']:.2f} m, "
+                         f"{s['min_tape_safety_factor_altitude_m']:,.0f} m altitude")
     return "\n".join(lines)
 
 
