@@ -91,6 +91,13 @@ def solve_ascent_series(
     if not isinstance(design, DesignShape):
         raise InputError("solve_ascent needs the DesignShape returned by solve_design")
     values = [check_real("tau", t, 1.0, TAU_MAX) for t in taus]
+    if design.weight.is_uniform:
+        return _sweep(design, values, progress, mesh)
+    return _resolved(design, values, progress, mesh)
+
+
+def _sweep(design: DesignShape, values: list[float], progress: Callable[[int], None] | None,
+           mesh: MeshSpec) -> tuple[AscentShape, ...]:
     order = sorted(range(len(values)), key=values.__getitem__)
     walker = _BranchWalker(design, mesh)
     out: list[AscentShape | None] = [None] * len(values)
@@ -99,6 +106,37 @@ def solve_ascent_series(
         if progress is not None:
             progress(done)
     return tuple(s for s in out if s is not None)
+
+
+#: Largest force balance error |tau*V - 1 - Lam*A_w| accepted for an ascent shape
+#: with caps or tapes before the sweep is repeated on a finer mesh.
+FORCE_BALANCE_TOL = 1e-6
+
+
+def _resolved(design: DesignShape, values: list[float], progress: Callable[[int], None] | None,
+              mesh: MeshSpec) -> tuple[AscentShape, ...]:
+    """With caps or tapes: the sweep, again on finer meshes until every force balance holds.
+
+    Heavy caps can pressurise the whole envelope (a > 0) and move the gas
+    away from the apex, where the default mesh is refined: then the mesh with
+    every interval halved, then a uniform one of as many intervals. A sweep
+    that misses the balance on all three is an error: a shape is never
+    returned as good when it is not. (A sweep that fails to converge raises
+    at once: finer meshes did not help in the cases measured.)
+    """
+    finer = (mesh.refined(2), MeshSpec(2 * mesh.intervals, mesh.degree, mesh.base_fraction,
+                                       1.0, 1.0))
+    shapes = _sweep(design, values, progress, mesh)
+    for candidate in (None, *finer):
+        if candidate is not None:
+            shapes = _sweep(design, values, None, candidate)
+        worst = max((s.diagnostics.force_balance for s in shapes), default=0.0)
+        if worst <= FORCE_BALANCE_TOL:
+            return shapes
+    raise ConvergenceError(
+        f"ascent shapes for sigma = {design.sigma:g} with caps and tapes are not resolved: "
+        f"force balance error {worst:.2g} above {FORCE_BALANCE_TOL:g} also on "
+        f"{finer[-1].intervals} intervals", {"force_balance": worst})
 
 
 class _BranchWalker:

@@ -56,6 +56,19 @@ def solve_phased_design(sigma: float, weight: WeightModel,
     x = plain_x(PhasedMeshSpec(layout, tuple(bounds.tolist())))
     guess = np.concatenate((x.ravel(), [l_plain]))
     sol, ok, iters, res, steps = _solve_with_continuation(layout, sigma, weight, guess)
+    for _ in range(_RELAYOUTS if ok and not isinstance(mesh, PhaseLayout) else 0):
+        # Heavy or long caps may move the edges far from where the layout put
+        # them (l grows): a phase drawn short may have grown long. Redraw the
+        # layout for the solved edges when its interval counts change, and re-solve.
+        new = layout_for(mesh, phase_bounds(weight, float(sol[-1])))
+        if new.counts == layout.counts:
+            break
+        at = phase_bounds(weight, float(sol[-1]))
+        x = layout.mesh(at).evaluate(sol[:-1].reshape(-1, N_STATES).T, new.mesh(at).point_t())
+        sol, ok, iters, res = _solve(new, sigma, weight, np.concatenate((x.T.ravel(), sol[-1:])))
+        layout = new
+        if not ok:
+            break
     length = float(sol[-1])
     if ok and weight.longest_cap >= length:
         _too_long(weight, length)
@@ -77,6 +90,10 @@ class CapTooLongError(InputError):
     def __init__(self, message: str, length: float) -> None:
         super().__init__(message)
         self.length = length
+
+
+#: Most redraws of the phase layout after the solve (each costs a Newton solve).
+_RELAYOUTS = 3
 
 
 def _plain_start(sigma: float):

@@ -183,3 +183,25 @@ def test_bad_build_values_name_the_mission_key(build, key):
 def test_a_cap_reaching_the_base_is_an_input_error():
     with pytest.raises(InputError, match=r"caps\[1\]\.length = 400 m is out of range"):
         _size(EnvelopeBuild(caps=((45.0, 0.02), (400.0, 0.01))))
+
+
+def test_a_heavy_long_cap_is_resolved_on_a_finer_mesh():
+    """A cap 3.3x the film over a third of the meridian pressurises the envelope (a > 0).
+
+    The design redraws its phases where the edges moved (l grows from 8.0 to 13.5);
+    the ascent's default mesh misses the force balance at large tau, and the sweep
+    is repeated on finer meshes until it holds.
+    """
+    from envelope.ascent import FORCE_BALANCE_TOL, _sweep
+    from envelope.system import ASCENT_MESH
+
+    sigma, weight = 1.548, WeightModel(((4.77, 2.33),), 0.0)
+    d = solve_design(sigma, weight=weight)
+    assert d.length > 1.5 * solve_design(sigma).length
+    assert d.diagnostics.force_balance < 1e-8
+    coarse = _sweep(d, [300.0], None, ASCENT_MESH)
+    assert coarse[0].diagnostics.force_balance > FORCE_BALANCE_TOL
+    shapes = solve_ascent_series(d, [3.0, 30.0, 300.0])
+    assert all(s.diagnostics.force_balance <= FORCE_BALANCE_TOL for s in shapes)
+    assert shapes[0].mesh_spec.intervals > ASCENT_MESH.intervals
+    assert shapes[1].a > 0.0
