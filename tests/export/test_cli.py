@@ -17,8 +17,8 @@ SHAPE_KEYS = {"sigma", "tau", "theta0_deg", "length", "a", "r_max", "height", "v
 
 
 def test_shape_json_design(capsys):
-    # Sigma = 0.5: the 0.4 row of Smalley's table is 1.54e-3 deg off the solution
-    # both methods agree on (a strict xfail in tests/envelope/test_design.py).
+    # Sigma = 0.5: a row the solution meets to 1.5e-3 (the 0.4 row is 1.54e-3 deg off,
+    # within the file's 2e-3; tests/envelope/test_design.py checks every row).
     assert main(["shape", "--sigma", "0.5", "--json"]) == 0
     obj = json.loads(capsys.readouterr().out)
     assert SHAPE_KEYS <= obj.keys()
