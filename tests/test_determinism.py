@@ -75,6 +75,7 @@ def test_byte_identical(kind, runs):
     assert not _differences(one, two, names)
 
 
+@pytest.mark.slow
 def test_separate_process_with_another_hash_seed(runs, tmp_path):
     _, one, _ = runs
     mission = light_mission_file(tmp_path, steps=STEPS)

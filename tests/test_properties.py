@@ -111,6 +111,7 @@ def ascent(sigma: float, log_tau: float) -> AscentShape:
 ascent_draws = {"sigma": sigmas, "log_tau": st.floats(0.0, 3.0)}
 
 
+@pytest.mark.slow
 @given(**ascent_draws)
 def test_ascent_shape(sigma: float, log_tau: float) -> None:
     """Every ascent shape holds 1/tau of the design volume, balances its forces
@@ -128,6 +129,7 @@ def test_ascent_shape(sigma: float, log_tau: float) -> None:
     assert np.all(shape.sample(401).Q > 0.0)
 
 
+@pytest.mark.slow
 @given(**ascent_draws)
 def test_ascent_base_angle_within_design_range(sigma: float, log_tau: float) -> None:
     """0 <= theta0 <= theta0_design: the base closes in from the design angle.
@@ -173,6 +175,7 @@ def _assert_valid_closed_mesh(mesh: trimesh.Trimesh, m: Meridian, segments: int,
     assert 1.0 - poly / exact_volume <= 4.0 / (n - 1) ** 2
 
 
+@pytest.mark.slow
 @given(sigma=sigmas, lambda_m=length_scales, stations=mesh_stations,
        segments=st.one_of(st.integers(3, 64), st.integers(3, 256)))
 def test_revolved_mesh(sigma: float, lambda_m: float, stations: int, segments: int) -> None:
@@ -181,6 +184,7 @@ def test_revolved_mesh(sigma: float, lambda_m: float, stations: int, segments: i
     _assert_valid_closed_mesh(mesh, m, segments, design(sigma).volume * lambda_m**3)
 
 
+@pytest.mark.slow
 @given(sigma=sigmas, lambda_m=length_scales, stations=mesh_stations,
        n_gores=st.one_of(st.integers(3, 50), st.integers(3, 200)))
 def test_faceted_mesh(sigma: float, lambda_m: float, stations: int, n_gores: int) -> None:
@@ -228,6 +232,7 @@ def _shape_integral(shape: Shape, lambda_m: float, a: float, b: float) -> float:
     return float(np.sum(0.5 * (hi - lo) * w * r)) * lambda_m
 
 
+@pytest.mark.slow
 @given(sigma=sigmas, lambda_m=length_scales, stations=st.integers(50, 600),
        count=st.integers(3, 400), seam_fraction=st.floats(0.0, 0.1),
        base_fraction=st.floats(0.0, 0.5, exclude_max=True),

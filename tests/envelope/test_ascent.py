@@ -83,6 +83,7 @@ def ascent_grid(design_at) -> dict[tuple[float, float], AscentShape | str]:
     return out
 
 
+@pytest.mark.slow
 def test_grid_every_case_converges(ascent_grid) -> None:
     failed = [f"Sigma = {s:g}, tau = {t:.6g}: {r}" for (s, t), r in ascent_grid.items()
               if isinstance(r, str)]
@@ -90,6 +91,7 @@ def test_grid_every_case_converges(ascent_grid) -> None:
     assert not failed, f"{len(failed)} of 520 cold ascent solves failed:\n" + "\n".join(failed)
 
 
+@pytest.mark.slow
 def test_grid_force_balance_and_volume(ascent_grid, design_at) -> None:
     bad = []
     for (sigma, tau), s in ascent_grid.items():
@@ -106,6 +108,7 @@ def test_grid_force_balance_and_volume(ascent_grid, design_at) -> None:
     assert not bad, "force balance / volume off by more than 1e-8:\n" + "\n".join(bad)
 
 
+@pytest.mark.slow
 def test_grid_theta0_and_a_decrease_with_tau(ascent_grid) -> None:
     bad = []
     for sigma in GRID_SIGMAS:

@@ -14,6 +14,7 @@ from export.mesh import check_mesh, facet, revolve
 LAMBDA, WEIGHT, B_D = 50.0, 1.0e4, 0.06
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sigma, tau", [(0.1, 1.0), (1.0, 1.0), (0.4, 3.0)])
 def test_volume_and_area_converge_as_one_over_m_squared(sigma, tau):
     design = solve_design(sigma)
