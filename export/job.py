@@ -27,6 +27,7 @@ from gores import GorePattern, cut_gores
 from .atomic import write_files
 from .cutting_table import cutting_table_text
 from .dxf import dxf_text
+from .html import job_report_html
 from .mesh import display_meridian, revolve
 from .meshfiles import glb_bytes, stl_bytes
 from .mission import Mission
@@ -138,6 +139,7 @@ def run_job(
     out_dir: str | os.PathLike[str],
     *,
     progress: Callable[[int], None] | None = None,
+    html: bool = True,
 ) -> JobResult:
     """Size, solve, cut, mesh and write every product of a mission into ``out_dir``.
 
@@ -148,6 +150,8 @@ def run_job(
         Output folder (created if missing).
     progress : callable, optional
         Called with the number of ascent shapes solved so far.
+    html : bool, optional
+        Also write ``report.html`` (the report as a web page with a 3D viewer).
     """
     start = time.perf_counter()
     out = check_output(out_dir)
@@ -172,6 +176,7 @@ def run_job(
     products: dict[str, bytes] = {
         "summary.json": (json.dumps(summary, indent=2) + "\n").encode("utf-8"),
         "report.md": b"",  # filled in last: it links every other file
+        **({"report.html": b""} if html else {}),
         "loads_design.csv": load_table_csv(design_table).encode("utf-8"),
         "loads.json": load_tables_json(design_table, tables).encode("utf-8"),
         "loads.md": load_tables_markdown(design_table, tables,
@@ -193,6 +198,10 @@ def run_job(
                                                                     segments=n)
     products["report.md"] = report_markdown(summary, states, tables,
                                             list(products)).encode("utf-8")
+    if html:
+        products["report.html"] = job_report_html(
+            mission.name, products, frames, balloon, states, (design_table, *tables), gores,
+            (family, labels))
     _make_folder(out)
     files = tuple(write_files(out, products))
     return JobResult(mission, balloon, states, gores, summary, files,

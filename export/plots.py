@@ -23,9 +23,15 @@ from .atomic import write_bytes  # noqa: E402
 _DPI = 110
 
 
-def _png(fig: Figure) -> bytes:
+def _png(fig: Figure, fmt: str = "png") -> bytes:
+    """The figure as PNG, or as SVG for the HTML report (``fmt="svg"``); no time stamps."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=_DPI, metadata={"Software": None})
+    if fmt == "svg":
+        # A fixed salt makes matplotlib's generated ids (clip paths, markers) repeatable.
+        with matplotlib.rc_context({"svg.hashsalt": "balloon"}):
+            fig.savefig(buf, format="svg", metadata={"Date": None})
+    else:
+        fig.savefig(buf, format="png", dpi=_DPI, metadata={"Software": None})
     return buf.getvalue()
 
 
@@ -42,7 +48,7 @@ def _curves(shapes: Sequence[Shape], labels: Sequence[str] | None):
 
 
 def profiles_png(shapes: Sequence[Shape], labels: Sequence[str] | None = None,
-                 title: str = "") -> bytes:
+                 title: str = "", fmt: str = "png") -> bytes:
     """Meridian profiles, nondimensional (units of lambda), base at the origin.
 
     Each shape is drawn on both sides of the axis, as in the published
@@ -54,6 +60,10 @@ def profiles_png(shapes: Sequence[Shape], labels: Sequence[str] | None = None,
         Design and/or ascent shapes; drawn in order, the first boldest.
     labels : sequence of str, optional
         Legend entry per shape (default: tau).
+    title : str, optional
+        Figure title (default: the Sigma of the first shape).
+    fmt : {"png", "svg"}, optional
+        Image format of the bytes returned (here and in the other figures).
     """
     fig = Figure(figsize=(6.4, 7.2))
     ax = fig.add_subplot()
@@ -70,11 +80,12 @@ def profiles_png(shapes: Sequence[Shape], labels: Sequence[str] | None = None,
     if n <= 14:
         ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
-    return _png(fig)
+    return _png(fig, fmt)
 
 
 def tendon_load_png(shapes: Sequence[Shape], weight: float, length_scale: float,
-                    n_tendons: int, labels: Sequence[str] | None = None) -> bytes:
+                    n_tendons: int, labels: Sequence[str] | None = None,
+                    fmt: str = "png") -> bytes:
     """Load on each tendon, ``2*pi*Q*L/N`` (N), along the meridian (m from the base)."""
     fig = Figure(figsize=(7.2, 4.4))
     ax = fig.add_subplot()
@@ -86,10 +97,10 @@ def tendon_load_png(shapes: Sequence[Shape], weight: float, length_scale: float,
     ax.grid(True, lw=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    return _png(fig)
+    return _png(fig, fmt)
 
 
-def gore_png(pattern: GorePattern) -> bytes:
+def gore_png(pattern: GorePattern, fmt: str = "png") -> bytes:
     """The gore outline: finished (seal) line and cut line, width exaggerated."""
     fig = Figure(figsize=(9.0, 3.2))
     ax = fig.add_subplot()
@@ -107,7 +118,7 @@ def gore_png(pattern: GorePattern) -> bytes:
     ax.grid(True, lw=0.3)
     ax.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
-    return _png(fig)
+    return _png(fig, fmt)
 
 
 def write_shape_plot(design: Shape, shapes: Sequence[Shape], path: str) -> None:

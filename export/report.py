@@ -12,6 +12,8 @@ from envelope.sizing import AscentState
 FILE_NOTES: dict[str, str] = {
     "summary.json": "key figures (SI), for scripts",
     "report.md": "this report",
+    "report.html": "this report as one web page with a 3D viewer of the ascent (any browser, "
+                   "offline)",
     "loads_design.csv": "load table of the float shape by station (spreadsheet)",
     "loads.json": "load tables of the float shape and every ascent altitude (scripts)",
     "loads.md": "load tables for review (any Markdown viewer)",

@@ -1,0 +1,195 @@
+"""``report.html``: the Markdown report as one self-contained web page with a 3D viewer.
+
+The page is the job's ``report.md`` rendered by markdown-it-py (so it holds
+everything the Markdown report does), with
+
+* each figure (``![name](name.png)``) replaced by the same figure as inline SVG;
+* the 3D viewer (:mod:`export.html.viewer`) after the introduction;
+* the load tables of ``loads.md``, every shape folded in a ``<details>``
+  with its station table (the numbers of :func:`export.tables.load_table_csv`),
+  before the file list.
+
+Nothing in the page refers to a network address: scripts are inline, three.js
+comes through ``data:`` URLs, links point to the files beside the page. The
+bytes depend only on the inputs (no dates, ordered JSON), so the same mission
+gives the same page.
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+import io
+import re
+from collections.abc import Mapping, Sequence
+
+from markdown_it import MarkdownIt
+
+from envelope.errors import InputError
+from envelope.loads import LoadTable
+
+from ..tables import load_table_csv
+from .svg_inline import inline_svg
+from .viewer import import_map, json_script, three_licence, viewer_script
+
+_MD = MarkdownIt("commonmark", {"html": False}).enable("table")
+
+#: People's headers of the load-table CSV columns.
+_COLUMN_LABELS = {
+    "station": "station", "s_m": "s (m)", "r_m": "r (m)", "z_m": "z (m)",
+    "theta_deg": "theta (deg)", "Q_N_per_rad": "Q (N/rad)", "tendon_load_N": "tendon load (N)",
+    "pressure_Pa": "pressure (Pa)", "gore_width_m": "gore width (m)",
+}
+
+_CSS = """
+body{font-family:system-ui,-apple-system,"Segoe UI",sans-serif;margin:0;color:#1d1f23;
+background:#fff;line-height:1.45}
+main{max-width:1100px;margin:0 auto;padding:1rem 1.5rem 3rem}
+table{border-collapse:collapse;margin:.6rem 0;font-size:.88rem}
+th,td{border:1px solid #d5d8de;padding:.2rem .5rem}
+th{background:#f1f3f6}
+.scroll{overflow-x:auto}
+figure{margin:1rem 0}figure svg{width:100%;height:auto;max-width:760px;display:block}
+figcaption{font-size:.85rem;color:#555}
+details{margin:.3rem 0;border:1px solid #e1e4e8;border-radius:4px;padding:.2rem .6rem}
+summary{cursor:pointer;font-weight:600}
+#viewer{position:relative}
+#viewer-canvas{width:100%;height:560px;display:block;border:1px solid #d5d8de;
+border-radius:4px;touch-action:none}
+#viewer-status{position:absolute;left:1rem;top:1rem;color:#a00}
+#legend{position:absolute;right:.8rem;top:.8rem;background:rgba(255,255,255,.85);
+padding:.4rem .6rem;border-radius:4px;font-size:.8rem}
+#legend-bar{width:18px;height:200px;image-rendering:pixelated;border:1px solid #999}
+.legend-body{display:flex;gap:.4rem}
+.legend-ticks{display:flex;flex-direction:column;justify-content:space-between}
+#viewer-controls{display:flex;flex-wrap:wrap;gap:.8rem;align-items:center;margin:.5rem 0}
+#frame{flex:1 1 320px}
+#frame-label{min-width:22rem;font-variant-numeric:tabular-nums}
+.note{font-size:.85rem;color:#555}
+pre{white-space:pre-wrap;font-size:.75rem}
+"""
+
+_VIEWER = """<section id="viewer-section">
+<h2>3D model and ascent</h2>
+<div id="viewer">
+<canvas id="viewer-canvas" aria-label="3D model of the balloon"></canvas>
+<div id="legend"><div id="legend-title"></div><div class="legend-body">
+<canvas id="legend-bar" width="1" height="256"></canvas><div class="legend-ticks">
+<span id="legend-max"></span><span id="legend-mid"></span><span id="legend-min"></span>
+</div></div></div>
+<div id="viewer-status">The 3D viewer needs JavaScript and WebGL.</div>
+</div>
+<div id="viewer-controls">
+<button id="play" type="button">Play</button>
+<input id="frame" type="range" min="0" max="0" step="1" value="0" aria-label="ascent frame">
+<output id="frame-label" for="frame"></output>
+<label>Colour by <select id="colour-by">
+<option value="load">tendon load (N)</option>
+<option value="pressure">differential pressure (Pa)</option>
+</select></label>
+</div>
+<p class="note">{note}</p>
+</section>
+"""
+
+
+def _figures(body: str, figures: Mapping[str, bytes]) -> str:
+    """Each ``<img src="X">`` of a known figure becomes that figure inline, captioned."""
+    def swap(m: re.Match) -> str:
+        src, alt = html.unescape(m.group(1)), m.group(2)
+        if src not in figures:
+            return m.group(0)
+        prefix = "fig-" + re.sub(r"[^A-Za-z0-9]", "-", src.rsplit(".", 1)[0]) + "-"
+        return (f'<figure>{inline_svg(figures[src], prefix)}<figcaption>{alt} '
+                f'(also as <a href="{html.escape(src)}">{html.escape(src)}</a>)'
+                "</figcaption></figure>")
+    return re.sub(r'<p><img src="([^"]+)" alt="([^"]*)" /></p>', swap, body)
+
+
+def _station_table(table: LoadTable) -> str:
+    rows = list(csv.reader(io.StringIO(load_table_csv(table))))
+    head = "".join(f"<th>{html.escape(_COLUMN_LABELS.get(h, h))}</th>" for h in rows[0])
+    body = "\n".join("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in rows[1:])
+    return (f'<div class="scroll"><table class="stations"><thead><tr>{head}</tr></thead>'
+            f"<tbody>\n{body}\n</tbody></table></div>")
+
+
+def load_tables_html(loads_md: str, tables: Sequence[LoadTable]) -> str:
+    """The load tables: ``loads.md`` with every shape's section folded, with its stations.
+
+    Parameters
+    ----------
+    loads_md : str
+        The text of ``loads.md`` (:func:`export.tables.load_tables_markdown`).
+    tables : sequence of LoadTable
+        The shapes of ``loads.md``, in its order (the design, then the ascent).
+    """
+    parts = re.split(r"(?m)^## ", loads_md)
+    intro = re.sub(r"(?m)^# .*$", "", parts[0])  # the page has its own heading
+    sections = parts[1:]
+    opened = [s for s in sections if s.startswith("Ascent\n")]
+    folded = [s for s in sections if not s.startswith("Ascent\n")]
+    if len(folded) != len(tables):
+        raise InputError(f"loads.md has {len(folded)} shape sections for {len(tables)} tables")
+    out = ['<section id="load-tables">', "<h2>Load tables</h2>", _MD.render(intro)]
+    out += [_MD.render("### " + s) for s in opened]
+    for text, table in zip(folded, tables, strict=True):
+        heading, _, rest = text.partition("\n")
+        out.append(f"<details><summary>{html.escape(heading.strip())}</summary>\n"
+                   f"{_MD.render(rest)}{_station_table(table)}</details>")
+    out.append("</section>")
+    return "\n".join(out)
+
+
+def report_html(report_md: str, loads_md: str, tables: Sequence[LoadTable],
+                figures: Mapping[str, bytes], viewer: dict, *, title: str) -> bytes:
+    """The whole page, UTF-8.
+
+    Parameters
+    ----------
+    report_md : str
+        The text of ``report.md`` (:func:`export.report.report_markdown`).
+    loads_md : str
+        The text of ``loads.md``.
+    tables : sequence of LoadTable
+        The load tables of ``loads.md``: the design shape, then the ascent.
+    figures : mapping of str to bytes
+        SVG of each figure the report shows, by the PNG name it links.
+    viewer : dict
+        :func:`export.html.viewer.viewer_data`.
+    title : str
+        The page title.
+    """
+    body = _figures(_MD.render(report_md), figures)
+    shown, total = len(viewer["frames"]), viewer["totalFrames"]
+    note = (f"Drag to orbit, scroll to zoom, right-drag to pan. The slider and Play run "
+            f"through the ascent from launch to float: {shown} shapes"
+            + (" (every altitude)" if shown == total else f" of the {total} altitudes")
+            + f", {viewer['nGores']} gores, the tendons drawn in black. "
+              "The tendon-load colour scale is one for the whole ascent; the pressure "
+              "scale follows each shape (it spans orders of magnitude from launch to float), "
+              "zero at its middle. The collapsed film "
+              "below the gas bubble is drawn as a thin tube, as in the USD scene.")
+    viewer_html = _VIEWER.replace("{note}", html.escape(note))
+    # The viewer goes first, after the introduction; the load tables before the files.
+    first_h2 = body.find("<h2>")
+    body = body[:first_h2] + viewer_html + body[first_h2:] if first_h2 >= 0 else body + viewer_html
+    tables_html = load_tables_html(loads_md, tables)
+    files = body.find("<h2>Files</h2>")
+    body = body[:files] + tables_html + body[files:] if files >= 0 else body + tables_html
+    licence = ("<details><summary>three.js licence (the 3D viewer's library, r170)</summary>"
+               f"<pre>{html.escape(three_licence())}</pre></details>")
+    page = (
+        '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
+        f"<title>{html.escape(title)}</title>\n"
+        '<link rel="icon" href="data:,">\n'  # no favicon request
+        f"<style>{_CSS}</style>\n"
+        f'<script type="importmap">\n{import_map()}\n</script>\n'
+        '</head>\n<body data-viewer="loading">\n<main>\n'
+        f"{body}\n{licence}\n</main>\n"
+        f'<script type="application/json" id="balloon-data">{json_script(viewer)}</script>\n'
+        f'<script type="module">\n{viewer_script()}</script>\n'
+        "</body>\n</html>\n"
+    )
+    return page.encode("utf-8")
