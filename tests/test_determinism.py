@@ -32,7 +32,8 @@ STEPS = 4
 
 #: Every kind of file the job writes, by suffix.
 KINDS = {"CSV": ".csv", "JSON": ".json", "DXF": ".dxf", "SVG": ".svg", "Markdown": ".md",
-         "USDA": ".usda", "USDC": ".usdc", "STL": ".stl", "GLB": ".glb", "PNG": ".png"}
+         "USDA": ".usda", "USDC": ".usdc", "STL": ".stl", "GLB": ".glb", "PNG": ".png",
+         "HTML": ".html"}
 
 
 def _differences(a: dict[str, bytes], b: dict[str, bytes], names: list[str]) -> list[str]:

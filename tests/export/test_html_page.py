@@ -1,0 +1,245 @@
+"""report.html read back without a browser: self-contained, complete, and the USD's frames.
+
+The page is parsed by the standard library's html.parser (not by the code that
+wrote it); the viewer's arrays are inflated by Python's zlib and compared with
+the USD scene the same job wrote, read by usd-core.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import re
+import zlib
+from html.parser import HTMLParser
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pxr import Usd, UsdGeom
+
+from envelope.errors import InputError
+from export.cli import main
+from export.html.svg_inline import inline_svg
+from export.html.viewer import MODULES, shown_frames, viewer_data
+from export.job import LOAD_STATIONS, run_job
+from export.mission import example_mission
+from tests.helpers import light_mission_file
+
+VENDOR = Path(__file__).resolve().parents[2] / "export" / "vendor" / "three"
+
+
+class Page(HTMLParser):
+    """Elements, attributes, scripts and visible text of a page."""
+
+    def __init__(self, text: str) -> None:
+        super().__init__(convert_charrefs=True)
+        self.tags: list[tuple[str, dict[str, str | None]]] = []
+        self.scripts: list[tuple[dict[str, str | None], str]] = []
+        self.text: list[str] = []
+        self._script: dict[str, str | None] | None = None
+        self.feed(text)
+        self.close()
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append((tag, dict(attrs)))
+        if tag == "script":
+            self._script = dict(attrs)
+            self.scripts.append((self._script, ""))
+
+    def handle_endtag(self, tag):
+        if tag == "script":
+            self._script = None
+
+    def handle_data(self, data):
+        if self._script is not None:
+            attrs, body = self.scripts[-1]
+            self.scripts[-1] = (attrs, body + data)
+        else:
+            self.text.append(data)
+
+    def script(self, kind: str) -> str:
+        (body,) = [b for a, b in self.scripts if a.get("type") == kind]
+        return body
+
+    def all_text(self) -> str:
+        return re.sub(r"\s+", " ", " ".join(self.text))
+
+
+def unpack(text: str, dtype: str) -> np.ndarray:
+    return np.frombuffer(zlib.decompress(base64.b64decode(text)), dtype=dtype)
+
+
+@pytest.fixture(scope="module")
+def job(tmp_path_factory):
+    out = tmp_path_factory.mktemp("html-job")
+    result = run_job(example_mission(), out)
+    text = (out / "report.html").read_text(encoding="utf-8")
+    return result, out, text, Page(text)
+
+
+def test_page_is_a_few_megabytes_and_listed(job):
+    result, out, text, _ = job
+    size = (out / "report.html").stat().st_size
+    assert 200_000 < size < 4_000_000, size
+    assert out / "report.html" in result.files
+    assert "[report.html](report.html)" in (out / "report.md").read_text()
+
+
+def test_no_network_address_anywhere(job):
+    """No http:// or https:// in the page at all, and every resource is inline or local.
+
+    The text check is strict (base64 has no ':'; the SVG namespaces and RDF
+    metadata that carry such strings are dropped). Resources checked
+    precisely: every src/href attribute, every import-map entry, and every
+    module specifier inside the decoded modules and the viewer script.
+    """
+    _, out, text, page = job
+    assert "http://" not in text and "https://" not in text
+    for tag, attrs in page.tags:
+        for key in ("src", "href", "xlink:href", "action", "data", "poster"):
+            value = attrs.get(key)
+            if value is None:
+                continue
+            assert not value.startswith("//"), (tag, key, value)
+            scheme = re.match(r"([a-zA-Z][a-zA-Z0-9+.-]*):", value)
+            if scheme:
+                assert scheme.group(1) == "data", (tag, key, value)
+            elif not value.startswith("#"):
+                assert (out / value).is_file(), (tag, key, value)  # a product beside the page
+    imports = json.loads(page.script("importmap"))["imports"]
+    assert set(imports) == set(MODULES)
+    sources = [page.script("module")]
+    for spec, url in imports.items():
+        prefix = "data:text/javascript;base64,"
+        assert url.startswith(prefix)
+        code = base64.b64decode(url[len(prefix):])
+        assert code == (VENDOR / MODULES[spec]).read_bytes()  # the vendored file, unchanged
+        sources.append(code.decode("utf-8"))
+    specifier = re.compile(r"""(?:\bfrom\s*|\bimport\s*\(?\s*)(['"])([^'"]+)\1""")
+    for src in sources:
+        for _, spec in specifier.findall(src):
+            assert spec in imports, spec
+    viewer = page.script("module")
+    for word in ("fetch(", "XMLHttpRequest", "Worker(", "importScripts", "WebSocket"):
+        assert word not in viewer
+
+
+def test_figures_are_inline_svg_with_unique_ids(job):
+    _, _, text, page = job
+    assert not [a for t, a in page.tags if t == "img"]
+    assert sum(1 for t, _ in page.tags if t == "svg") == 3
+    ids = [a["id"] for _, a in page.tags if "id" in a]
+    assert len(ids) == len(set(ids))
+    # Every reference to an id (glyphs, clip paths) finds one.
+    refs = set(re.findall(r'(?:href="#|url\(#)([^")]+)', text))
+    assert refs and refs <= set(ids)
+
+
+def test_everything_in_the_markdown_report(job):
+    """Every heading, table cell and link text of report.md is in the page's text."""
+    _, out, _, page = job
+    shown = page.all_text()
+    md = (out / "report.md").read_text()
+    items = []
+    for line in md.splitlines():
+        if line.startswith("#"):
+            items.append(line.lstrip("# "))
+        elif line.startswith("|") and not set(line) <= set("|:- "):
+            items += [c.strip() for c in line.strip("|").split("|") if c.strip()]
+    assert len(items) > 100
+    for item in items:
+        item = re.sub(r"\[([^\]]+)\]\([^)]+\)", r"\1", item)  # a link shows its text
+        assert item in shown, item
+    links = set(re.findall(r"\]\(([^)]+\.(?:csv|json|md|dxf|svg|stl|glb|usda|usdc|html))\)", md))
+    hrefs = {a.get("href") for t, a in page.tags if t == "a"}
+    assert links and links <= hrefs
+
+
+def test_load_tables_folded_by_altitude_with_the_station_numbers(job):
+    result, out, text, page = job
+    summaries = re.findall(r"<details><summary>([^<]+)</summary>", text)
+    shapes = [s for s in summaries if "licence" not in s]
+    assert len(shapes) == 1 + len(result.states)
+    assert shapes[0].startswith("Design shape") or "float" in shapes[0]
+    loads = json.loads((out / "loads.json").read_text())
+    tables = re.findall(r'<table class="stations">(.*?)</table>', text, re.S)
+    assert len(tables) == len(shapes)
+    for html_table, ref in zip(tables, [loads["design"], *loads["ascent"]], strict=True):
+        rows = re.findall(r"<tr>(.*?)</tr>", html_table, re.S)[1:]
+        assert len(rows) == LOAD_STATIONS
+        cells = np.array([[float(c) for c in re.findall(r"<td>([^<]*)</td>", r)] for r in rows])
+        # Columns station, s, r, z, theta, Q, tendon load, pressure, gore width; 6 decimals.
+        for j, key in enumerate(("s_m", "r_m", "z_m"), start=1):
+            assert np.allclose(cells[:, j], ref["columns"][key], rtol=0, atol=5.1e-7)
+        assert np.allclose(cells[:, 6], ref["columns"]["tendon_load_N"], rtol=0, atol=5.1e-7)
+
+
+def test_viewer_frames_are_the_usd_frames(job):
+    """Positions, triangles, tendons and loads equal those of balloon.usda, frame by frame."""
+    result, out, _, page = job
+    data = json.loads(page.script("application/json"))
+    stage = Usd.Stage.Open(str(out / "balloon.usda"))
+    mesh = UsdGeom.Mesh(stage.GetPrimAtPath("/Balloon/Envelope"))
+    curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Balloon/Tendons"))
+    times = mesh.GetPointsAttr().GetTimeSamples()
+    assert [f["altitude_m"] for f in data["frames"]] == pytest.approx(times, abs=1e-3)
+    nv = data["nVertices"]
+    pos = unpack(data["positions"], "<f4").reshape(len(times), nv, 3)
+    faces = unpack(data["index"], "<u4")
+    assert np.array_equal(faces, np.array(mesh.GetFaceVertexIndicesAttr().Get()))
+    pairs = unpack(data["tendons"], "<u4").reshape(-1, 2)
+    station = unpack(data["station"], "<u2")
+    n_st = data["nStations"]
+    load = unpack(data["scalars"]["load"]["values"], "<f4").reshape(len(times), n_st)
+    pres = unpack(data["scalars"]["pressure"]["values"], "<f4").reshape(len(times), n_st)
+    usd_load = UsdGeom.PrimvarsAPI(mesh).GetPrimvar("tendon_load")
+    usd_pres = UsdGeom.PrimvarsAPI(mesh).GetPrimvar("pressure")
+    n = result.gores.count
+    for f, t in enumerate(times):
+        assert np.array_equal(pos[f], np.array(mesh.GetPointsAttr().Get(t)))
+        # Each tendon: a chain of segments pole to pole through the USD curve's points.
+        chain = pairs.reshape(n, n_st - 1, 2)
+        path = np.concatenate([chain[:, :1, 0], chain[:, :, 1]], axis=1).ravel()
+        assert np.array_equal(pos[f][path], np.array(curves.GetPointsAttr().Get(t)))
+        assert np.allclose(load[f][station], np.array(usd_load.Get(t)), rtol=1e-6)
+        assert np.allclose(pres[f][station], np.array(usd_pres.Get(t)), rtol=1e-6, atol=1e-6)
+    assert np.all(np.isfinite(pos)) and np.all(np.isfinite(load)) and np.all(np.isfinite(pres))
+    assert data["frames"][0]["tau"] == pytest.approx(result.states[0].tau, rel=1e-5)
+    assert data["frames"][-1]["tau"] == 1.0
+
+
+def test_no_html_skips_the_page(tmp_path):
+    mission = light_mission_file(tmp_path, steps=3)
+    assert main(["design", str(mission), "--out", str(tmp_path / "out"), "--quiet",
+                 "--no-html"]) == 0
+    names = {p.name for p in (tmp_path / "out").iterdir()}
+    assert "report.md" in names and "report.html" not in names
+    assert "report.html" not in (tmp_path / "out" / "report.md").read_text()
+
+
+def test_shown_frames_keep_both_ends():
+    assert shown_frames(5) == [0, 1, 2, 3, 4]
+    picked = shown_frames(1000, most=60)
+    assert picked[0] == 0 and picked[-1] == 999 and len(picked) == 60
+    assert picked == sorted(set(picked))
+
+
+def test_viewer_data_refuses_a_tau_per_frame_mismatch(sphere_meridian):
+    with pytest.raises(InputError, match="one tau each"):
+        viewer_data([(0.0, sphere_meridian)], [1.0, 2.0], 4, 8)
+    with pytest.raises(InputError, match="multiple of n_gores"):
+        viewer_data([(0.0, sphere_meridian)], [1.0], 3, 8)
+
+
+def test_inline_svg_prefixes_ids_and_references():
+    svg = ('<?xml version="1.0"?>\n<!DOCTYPE svg PUBLIC "-//W3C//DTD SVG 1.1//EN" "x.dtd">\n'
+           '<svg xmlns:xlink="http://www.w3.org/1999/xlink" width="10pt" height="5pt" '
+           'viewBox="0 0 10 5" xmlns="http://www.w3.org/2000/svg"><metadata>'
+           '<rdf:RDF xmlns:rdf="http://x"/></metadata><defs><path id="g1" d="M0 0"/>'
+           '<clipPath id="c1"><rect/></clipPath></defs><use xlink:href="#g1"/>'
+           '<path clip-path="url(#c1)"/></svg>')
+    out = inline_svg(svg, "a-")
+    assert out.startswith("<svg") and "http" not in out and "metadata" not in out
+    assert 'id="a-g1"' in out and 'xlink:href="#a-g1"' in out and "url(#a-c1)" in out
+    assert 'viewBox="0 0 10 5"' in out and 'width="10pt"' not in out
