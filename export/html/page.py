@@ -165,7 +165,7 @@ def report_html(report_md: str, loads_md: str, tables: Sequence[LoadTable],
     note = (f"Drag to orbit, scroll to zoom, right-drag to pan. The slider and Play run "
             f"through the ascent from launch to float: {shown} shapes"
             + (" (every altitude)" if shown == total else f" of the {total} altitudes")
-            + f", {viewer['nGores']} gores, the tendons drawn in black. "
+            + f", {viewer['nGores']} gores, the tendons as dark lines. "
               "The tendon-load colour scale is one for the whole ascent; the pressure "
               "scale follows each shape (it spans orders of magnitude from launch to float), "
               "zero at its middle. The collapsed film "
