@@ -45,7 +45,7 @@ _CSS = """
 body{font-family:system-ui,-apple-system,"Segoe UI",sans-serif;margin:0;color:#1d1f23;
 background:#fff;line-height:1.45}
 main{max-width:1100px;margin:0 auto;padding:1rem 1.5rem 3rem}
-table{border-collapse:collapse;margin:.6rem 0;font-size:.88rem}
+table{border-collapse:collapse;margin:.6rem 0;font-size:.88rem;display:block;overflow-x:auto}
 th,td{border:1px solid #d5d8de;padding:.2rem .5rem}
 th{background:#f1f3f6}
 .scroll{overflow-x:auto}

@@ -37,7 +37,14 @@ for (const [key, s] of Object.entries(data.scalars)) {
 }
 
 const canvas = document.getElementById('viewer-canvas');
-const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+let renderer;
+try {
+  renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+} catch (err) {
+  status.textContent = `The 3D viewer could not start WebGL: ${err.message}`;
+  body.dataset.viewer = 'error';
+  throw err;
+}
 renderer.setPixelRatio(window.devicePixelRatio || 1);
 
 const scene = new THREE.Scene();

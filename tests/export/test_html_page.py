@@ -21,9 +21,9 @@ from pxr import Usd, UsdGeom
 from envelope.errors import InputError
 from export.cli import main
 from export.html.svg_inline import inline_svg
-from export.html.viewer import MODULES, shown_frames, viewer_data
+from export.html.viewer import MAX_FRAMES, MODULES, shown_frames, viewer_data
 from export.job import LOAD_STATIONS, run_job
-from export.mission import example_mission
+from export.mission import example_mission, load_mission
 from tests.helpers import light_mission_file
 
 VENDOR = Path(__file__).resolve().parents[2] / "export" / "vendor" / "three"
@@ -243,3 +243,29 @@ def test_inline_svg_prefixes_ids_and_references():
     assert out.startswith("<svg") and "http" not in out and "metadata" not in out
     assert 'id="a-g1"' in out and 'xlink:href="#a-g1"' in out and "url(#a-c1)" in out
     assert 'viewBox="0 0 10 5"' in out and 'width="10pt"' not in out
+
+
+def test_a_mission_name_with_markup_stays_text(tmp_path):
+    path = light_mission_file(tmp_path, steps=2)
+    hostile = 'a <b>&amp;</script><script>alert(1)</script> "q"'
+    path.write_text(path.read_text().replace('name = "light-100kg-30km"',
+                                             f"name = {json.dumps(hostile)}"))
+    run_job(load_mission(path), tmp_path / "out")
+    text = (tmp_path / "out" / "report.html").read_text()
+    page = Page(text)
+    assert [a.get("type") for a, _ in page.scripts] == ["importmap", "application/json",
+                                                        "module"]
+    assert "alert(1)" not in "".join(b for _, b in page.scripts)
+    assert hostile in page.all_text()
+    assert not [t for t, _ in page.tags if t == "b"]
+
+
+def test_a_long_ascent_is_shown_at_most_frames(sphere_meridian):
+    frames = [(float(i), sphere_meridian) for i in range(75)]
+    data = viewer_data(frames, [1.0 + i for i in range(75)], 4, 8)
+    alts = [f["altitude_m"] for f in data["frames"]]
+    assert data["totalFrames"] == 75 and len(alts) == MAX_FRAMES
+    assert alts[0] == 0.0 and alts[-1] == 74.0 and alts == sorted(set(alts))
+    pos = unpack(data["positions"], "<f4").reshape(MAX_FRAMES, data["nVertices"], 3)
+    assert np.all(np.isfinite(pos))
+    assert [f["tau"] for f in data["frames"]] == [1.0 + a for a in alts]
