@@ -32,7 +32,8 @@ from ..tables import load_table_csv
 from .svg_inline import inline_svg
 from .viewer import import_map, json_script, three_licence, viewer_script
 
-_MD = MarkdownIt("commonmark", {"html": False}).enable("table")
+# No emphasis: the reports' asterisks are multiplications ("2*pi*Q/N"), not italics.
+_MD = MarkdownIt("commonmark", {"html": False}).enable("table").disable("emphasis")
 
 #: People's headers of the load-table CSV columns.
 _COLUMN_LABELS = {

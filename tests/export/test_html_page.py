@@ -38,16 +38,21 @@ class Page(HTMLParser):
         self.scripts: list[tuple[dict[str, str | None], str]] = []
         self.text: list[str] = []
         self._script: dict[str, str | None] | None = None
+        self._style = False
         self.feed(text)
         self.close()
 
     def handle_starttag(self, tag, attrs):
         self.tags.append((tag, dict(attrs)))
+        if tag == "style":
+            self._style = True
         if tag == "script":
             self._script = dict(attrs)
             self.scripts.append((self._script, ""))
 
     def handle_endtag(self, tag):
+        if tag == "style":
+            self._style = False
         if tag == "script":
             self._script = None
 
@@ -55,7 +60,7 @@ class Page(HTMLParser):
         if self._script is not None:
             attrs, body = self.scripts[-1]
             self.scripts[-1] = (attrs, body + data)
-        else:
+        elif not self._style:
             self.text.append(data)
 
     def script(self, kind: str) -> str:
@@ -145,8 +150,11 @@ def test_everything_in_the_markdown_report(job):
     for line in md.splitlines():
         if line.startswith("#"):
             items.append(line.lstrip("# "))
-        elif line.startswith("|") and not set(line) <= set("|:- "):
-            items += [c.strip() for c in line.strip("|").split("|") if c.strip()]
+        elif line.startswith("|"):
+            if not set(line) <= set("|:- "):  # not the alignment row
+                items += [c.strip() for c in line.strip("|").split("|") if c.strip()]
+        elif line.strip() and not line.startswith("!["):
+            items.append(line.strip())  # prose, as written ("2*pi*Q*L/N" stays so)
     assert len(items) > 100
     for item in items:
         item = re.sub(r"\[([^\]]+)\]\([^)]+\)", r"\1", item)  # a link shows its text
