@@ -32,7 +32,8 @@ STEPS = 4
 
 #: Every kind of file the job writes, by suffix.
 KINDS = {"CSV": ".csv", "JSON": ".json", "DXF": ".dxf", "SVG": ".svg", "Markdown": ".md",
-         "USDA": ".usda", "USDC": ".usdc", "STL": ".stl", "GLB": ".glb", "PNG": ".png"}
+         "USDA": ".usda", "USDC": ".usdc", "STL": ".stl", "GLB": ".glb", "PNG": ".png",
+         "HTML": ".html"}
 
 
 def _differences(a: dict[str, bytes], b: dict[str, bytes], names: list[str]) -> list[str]:
@@ -75,6 +76,7 @@ def test_byte_identical(kind, runs):
     assert not _differences(one, two, names)
 
 
+@pytest.mark.slow
 def test_separate_process_with_another_hash_seed(runs, tmp_path):
     _, one, _ = runs
     mission = light_mission_file(tmp_path, steps=STEPS)
