@@ -133,7 +133,8 @@ def test_no_network_address_anywhere(job):
 def test_figures_are_inline_svg_with_unique_ids(job):
     _, _, text, page = job
     assert not [a for t, a in page.tags if t == "img"]
-    assert sum(1 for t, _ in page.tags if t == "svg") == 3
+    # profiles, tendon load, gore, and tape load and film stress (issue 11)
+    assert sum(1 for t, _ in page.tags if t == "svg") == 4
     ids = [a["id"] for _, a in page.tags if "id" in a]
     assert len(ids) == len(set(ids))
     # Every reference to an id (glyphs, clip paths) finds one.
@@ -176,7 +177,9 @@ def test_load_tables_folded_by_altitude_with_the_station_numbers(job):
     for html_table, ref in zip(tables, [loads["design"], *loads["ascent"]], strict=True):
         rows = re.findall(r"<tr>(.*?)</tr>", html_table, re.S)[1:]
         assert len(rows) == LOAD_STATIONS
-        cells = np.array([[float(c) for c in re.findall(r"<td>([^<]*)</td>", r)] for r in rows])
+        # Blank cells: the film stress is not defined inside the fittings (issue 11).
+        cells = np.array([[float(c) if c else np.nan for c in re.findall(r"<td>([^<]*)</td>", r)]
+                          for r in rows])
         # Columns station, s, r, z, theta, Q, tendon load, pressure, gore width; 6 decimals.
         for j, key in enumerate(("s_m", "r_m", "z_m"), start=1):
             assert np.allclose(cells[:, j], ref["columns"][key], rtol=0, atol=5.1e-7)
