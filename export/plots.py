@@ -140,9 +140,11 @@ def stress_png(tables: Sequence[LoadTable], labels: Sequence[str],
     ax_stress.set_ylabel("film stress if the film alone\ncarried the load (MPa)")
     ax_stress.set_xlabel("arc length from the base fitting, s (m)")
     ax_load.set_title("Tape load and film stress along the meridian")
-    for ax in (ax_load, ax_stress):
+    # Places where the curves seldom are: the loads are far below the strength, and
+    # the film stress is highest near the poles.
+    for ax, loc in ((ax_load, "center left"), (ax_stress, "upper center")):
         ax.grid(True, lw=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc=loc)
     fig.tight_layout()
     return _png(fig, fmt)
 
