@@ -113,3 +113,19 @@ def test_same_mission_same_bytes(job, tmp_path):
     first = snapshot(job.files[0].parent)
     assert sorted(first) == sorted(p.name for p in again.files)
     assert first == snapshot(tmp_path)
+
+
+def test_tapes_with_a_film_width_settle_on_the_cut_count(tmp_path):
+    """The tapes' weight needs N; from the film width N needs the shape: sized until it settles."""
+    from export.job import cut_mission_gores, size_mission
+
+    text = CAPPED.read_text().replace("count = 159 ", "film_width = 2.6 # m, roll width\n# ")
+    path = tmp_path / "film-width.toml"
+    path.write_text(text)
+    mission = load_mission(path)
+    assert mission.gores.count is None
+    b = size_mission(mission)
+    n = cut_mission_gores(mission, b).count
+    assert b.build.n_tapes == n and n != 159
+    assert b.tape_mass == pytest.approx(n * b.meridian_length * 0.006, rel=1e-14)
+    assert b.gross_lift == pytest.approx((2500.0 + b.envelope_mass) * G0, rel=1e-8)
