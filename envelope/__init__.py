@@ -6,11 +6,14 @@ boundary.
 """
 
 from .ascent import solve_ascent, solve_ascent_series
+from .build import EnvelopeBuild
 from .design import solve_design
 from .errors import BalloonError, ConvergenceError, InputError
 from .shape import AscentShape, DesignShape
 from .sizing import ascent_states, size_balloon
+from .weight import WeightModel
 
-__all__ = ["AscentShape", "BalloonError", "ConvergenceError", "DesignShape", "InputError",
+__all__ = ["AscentShape", "BalloonError", "ConvergenceError", "DesignShape", "EnvelopeBuild",
+           "InputError", "WeightModel",
            "ascent_states", "size_balloon", "solve_ascent", "solve_ascent_series",
            "solve_design"]
