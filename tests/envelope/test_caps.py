@@ -207,3 +207,39 @@ def test_a_heavy_long_cap_is_resolved_on_a_finer_mesh():
     assert all(s.diagnostics.force_balance <= FORCE_BALANCE_TOL for s in shapes)
     assert shapes[0].mesh_spec.intervals > ASCENT_MESH.intervals
     assert shapes[1].a > 0.0
+
+
+def test_a_mesh_that_misses_the_cap_edges_falls_to_first_order():
+    """The contrast: the same ascent equations on uniform meshes whose breaks miss the edges.
+
+    The plain ascent system takes the weight per unit arc at its Gauss points as a
+    parameter, so ``omega = r_d*w/w_0 + kappa`` with the jump inside an interval can
+    be fed to it directly (r_d from the phased design, accurate to 1e-10 there).
+    Its error against shooting stays near 1e-3 and falls about as fast as the
+    intervals shrink; the phased solve of the same shape is at 1e-11.
+    """
+    from envelope.system import MeshSpec, solve
+
+    sigma, tau = 0.2, 1.3
+    d = design(sigma)
+    phased = solve_ascent_series(d, [tau])[0]
+    sh = shoot_ascent(sigma, tau, (phased.theta0 + 1e-3, phased.a * (1 + 1e-3)),
+                      design=shooting(sigma), weight=CAPPED)
+    assert abs(phased.a - sh.a) < 1e-9
+    errors = []
+    for k in (20, 40, 80):
+        spec = MeshSpec(k, 4, 0.25, 1.0, 1.0)
+        m = spec.mesh()
+        s_gauss = m.point_t()[m.gauss_columns()] * d.length
+        edges = [d.length - c for c, _ in CAPPED.caps]
+        assert min(np.min(np.abs(m.breaks * d.length - e)) for e in edges) > 1e-3
+        omega = d.sample(s_gauss).r_design * CAPPED.ratio_at(s_gauss, d.length) + CAPPED.kappa
+        p = phased.sample(m.point_t() * d.length)
+        guess = np.concatenate((np.vstack((p.theta, p.Q, p.r, p.z)).T.ravel(), [phased.a]))
+        params = np.concatenate(([d.lam, math.log(tau), d.length], omega))
+        systems = spec.systems()
+        sol, ok, _, _ = solve(systems.ascent, systems.ascent_residual, guess, params)
+        assert ok
+        errors.append(abs(sol[-1] - sh.a))
+    assert min(errors) > 1e-5  # a million times the phased solve's error
+    assert errors[0] / errors[-1] < 20  # four times the intervals: order 8 would give 65536
