@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
+from envelope.atmosphere import G0
 from envelope.loads import LoadTable
 from envelope.sizing import AscentState
 
@@ -173,7 +174,7 @@ def build_lines(s: Mapping) -> list[str]:
              _row("Envelope (film + caps + tapes)", f"{s['envelope_mass_kg']:,.1f}", "kg"),
              _row("Payload", f"{s['payload_mass_kg']:,.1f}", "kg"),
              _row("Gross lift / g (balances payload + envelope)",
-                  f"{s['gross_lift_N'] / 9.80665:,.1f}", "kg")]
+                  f"{s['gross_lift_N'] / G0:,.1f}", "kg")]
     lines = ["## Envelope as built", "",
              f"Gore film {s['film_thickness_m'] * 1e6:.1f} um thick. Mass breakdown:", "",
              "| Part | Mass | Unit |", "|:--|--:|:--|", *rows, ""]
