@@ -22,7 +22,7 @@ from .errors import ConvergenceError, InputError
 from .model import N_STATES, is_natural
 from .phased import PhasedMeshSpec, PhasedSystems, layout_for, phase_bounds, weight_parameters
 from .shape import AscentShape, DesignShape, SolverDiagnostics
-from .system import ASCENT_MESH, MeshSpec, Systems, solve
+from .system import ASCENT_MESH, BACKWARD, MeshSpec, NewtonResult, Systems, solve
 from .validate import check_real
 
 #: Largest volume ratio accepted (the balloon at about 5 % of its float volume
@@ -136,7 +136,7 @@ def _resolved(design: DesignShape, values: list[float], progress: Callable[[int]
     raise ConvergenceError(
         f"ascent shapes for sigma = {design.sigma:g} with caps and tapes are not resolved: "
         f"force balance error {worst:.2g} above {FORCE_BALANCE_TOL:g} also on "
-        f"{finer[-1].intervals} intervals", {"force_balance": worst})
+        f"{finer[-1].intervals} intervals", force_balance=worst)
 
 
 class _BranchWalker:
@@ -155,7 +155,9 @@ class _BranchWalker:
         self.systems: Systems | PhasedSystems = self.mesh_spec.systems()
         m = self.mesh_spec.mesh()
         self.ns = N_STATES * m.n_points
-        x0 = _design_on(design, self.systems, m, self.weight_params)
+        # The design re-solved here: the branch's first point, and tau = 1's shape.
+        self.start_result = _design_on(design, self.systems, m, self.weight_params)
+        x0 = self.start_result.x[:-1].reshape(-1, N_STATES).T
         # r_d at every column; its Gauss columns enter the equations.
         self.design_radius = x0[2]
         self.r_d = x0[2, m.gauss_columns()]
@@ -165,9 +167,8 @@ class _BranchWalker:
         self.history: list[tuple[float, np.ndarray]] = [(0.0, self.point)]
         self.step = _FIRST_STEP
         self.steps = 0
-        # The last Newton solve's figures, for the diagnostics of a failure.
-        self.last_iterations = 0
-        self.last_residual = math.nan
+        # The last Newton solve, for the diagnostics of a failure.
+        self.last: NewtonResult | None = None
 
     # -- geometry of the continuation plane ----------------------------------
     def _plane(self, w: np.ndarray) -> np.ndarray:
@@ -251,38 +252,41 @@ class _BranchWalker:
             [self.design.lam, self.design.length], self.r_d, self.weight_params,
             self.point[self.ns:],
             [tangent[0] / self.design.length, tangent[1]], [self.step]))
-        sol, ok, iters, res = solve(self.systems.arclength, self.systems.arclength_residual,
-                                    self._predict(self.step), params, tol=1e-6)
+        result = solve(self.systems.arclength, self.systems.arclength_residual,
+                       self._predict(self.step), params, tol=1e-6)
         self.steps += 1
-        self.last_iterations, self.last_residual = iters, res
-        ok = ok and _is_physical(sol[:self.ns].reshape(-1, N_STATES).T)
+        sol = result.x
+        result = result.accepted_if(_is_physical(sol[:self.ns].reshape(-1, N_STATES).T))
         # Only move forward in tau once past the first step: the branch is a graph over ln tau.
-        ok = ok and (secant is None or sol[self.ns + 1] > self.point[self.ns + 1] - 1e-12)
+        result = result.accepted_if(
+            secant is None or sol[self.ns + 1] > self.point[self.ns + 1] - 1e-12, BACKWARD)
+        self.last = result
+        ok = result.success
         if ok:
             self._accept(sol)
+            iters = result.nit
             factor = _GROW if iters <= 4 else 1.2 if iters <= 5 else 0.7
             self.step = min(self.step * factor, _MAX_STEP)
         else:
             self.step *= 0.5
         return ok
 
-    def _fixed_tau(self, log_tau: float) -> tuple[np.ndarray, bool, int, float]:
+    def _fixed_tau(self, log_tau: float) -> NewtonResult:
         """Newton at fixed tau from the branch's prediction there."""
         guess = self._predict_at(log_tau)
         params = np.concatenate(([self.design.lam, log_tau, self.design.length], self.r_d,
                                  self.weight_params))
         v = np.concatenate((guess[:self.ns], [guess[self.ns]]))
-        sol, ok, iters, res = solve(self.systems.ascent, self.systems.ascent_residual, v, params)
+        result = solve(self.systems.ascent, self.systems.ascent_residual, v, params)
         self.steps += 1
-        self.last_iterations, self.last_residual = iters, res
-        ok = ok and _is_physical(sol[:self.ns].reshape(-1, N_STATES).T)
-        return sol, ok, iters, res
+        self.last = result.accepted_if(_is_physical(result.x[:self.ns].reshape(-1, N_STATES).T))
+        return self.last
 
     def reach(self, tau: float) -> AscentShape:
         """Walk on to ``tau`` (not below the current point) and solve there."""
         start = time.perf_counter()
         if tau == 1.0:
-            return self._shape(self.point[:self.ns], 0.0, 1.0, 0, 0.0, start)
+            return self._shape(self.point[:self.ns], 0.0, 1.0, self.start_result, start)
         target = math.log(tau)
         while self.steps < _MAX_STEPS:
             lt = self.point[self.ns + 1]
@@ -291,11 +295,12 @@ class _BranchWalker:
                 # The target lies within the next step, or already behind the
                 # current point (a step may overshoot): the secant through the
                 # last two points predicts it, by extrapolation or interpolation.
-                sol, ok, iters, res = self._fixed_tau(target)
-                if ok:
+                result = self._fixed_tau(target)
+                if result.success:
+                    sol = result.x
                     if target > lt:
                         self._accept(np.concatenate((sol, [target])))
-                    return self._shape(sol[:self.ns], sol[self.ns], tau, iters, res, start)
+                    return self._shape(sol[:self.ns], sol[self.ns], tau, result, start)
                 if target <= lt:
                     # The last step jumped too far past the target to land on it
                     # from there: step back to the point before and walk closer.
@@ -312,16 +317,15 @@ class _BranchWalker:
         raise ConvergenceError(
             f"ascent shape for sigma = {self.design.sigma:g}, tau = {tau:g} did not converge: "
             f"continuation stalled at tau = {math.exp(self.point[self.ns + 1]):.6g}",
-            {"continuation_steps": self.steps, "iterations": self.last_iterations,
-             "residual": self.last_residual, "step": self.step,
-             "reached_tau": math.exp(self.point[self.ns + 1]), "a": self.point[self.ns]})
+            self.last, continuation_steps=self.steps, step=self.step,
+            reached_tau=math.exp(self.point[self.ns + 1]), a=float(self.point[self.ns]))
 
-    def _shape(self, states: np.ndarray, a: float, tau: float, iters: int, res: float,
+    def _shape(self, states: np.ndarray, a: float, tau: float, result: NewtonResult,
                start: float) -> AscentShape:
         x = states.reshape(-1, N_STATES).T
-        diag = SolverDiagnostics("collocation-continuation", 0, "converged", iters, res,
-                                 continuation_steps=self.steps,
-                                 seconds=time.perf_counter() - start)
+        diag = SolverDiagnostics.of(result, "collocation-continuation",
+                                    continuation_steps=self.steps,
+                                    seconds=time.perf_counter() - start)
         return AscentShape.converged(
             diag, sigma=self.design.sigma, tau=tau, a=float(a), length=self.design.length,
             mesh_spec=self.mesh_spec, states=x, design_radius=self.design_radius,
@@ -329,8 +333,8 @@ class _BranchWalker:
 
 
 def _design_on(design: DesignShape, systems: Systems | PhasedSystems, mesh: CollocationMesh,
-               weight_params: np.ndarray) -> np.ndarray:
-    """The design shape re-solved on the ascent mesh, shape (4, n_points).
+               weight_params: np.ndarray) -> NewtonResult:
+    """The design shape re-solved on the ascent mesh: states (4*n_points) and length.
 
     Starting from the design's polynomials evaluated on this mesh, Newton
     converges in a few iterations to the design shape's own discrete solution
@@ -340,13 +344,13 @@ def _design_on(design: DesignShape, systems: Systems | PhasedSystems, mesh: Coll
     """
     p = design.sample(mesh.point_t() * design.length)
     guess = np.concatenate((np.vstack((p.theta, p.Q, p.r, p.z)).T.ravel(), [design.length]))
-    sol, ok, iters, res = solve(systems.design, systems.design_residual, guess,
-                                np.concatenate(([design.lam], weight_params)))
-    if not ok:
+    result = solve(systems.design, systems.design_residual, guess,
+                   np.concatenate(([design.lam], weight_params)))
+    if not result.success:
         raise ConvergenceError(
             f"design shape for sigma = {design.sigma:g} did not converge on the ascent mesh",
-            {"iterations": iters, "residual": res})
-    return sol[:-1].reshape(-1, N_STATES).T
+            result)
+    return result
 
 
 def _is_physical(x: np.ndarray) -> bool:

@@ -15,7 +15,15 @@ from .errors import ConvergenceError, InputError
 from .model import BASE_VERTICAL_TENSION, N_STATES, is_natural, lam_from_sigma
 from .phased import PhaseLayout
 from .shape import DesignShape, SolverDiagnostics
-from .system import DESIGN_MESH, START_MESH, MeshSpec, Systems, solve
+from .system import (
+    DESIGN_MESH,
+    START_MESH,
+    MeshSpec,
+    NewtonResult,
+    Systems,
+    natural_continuation,
+    solve,
+)
 from .validate import check_real
 from .weight import WeightModel
 
@@ -155,21 +163,19 @@ def solve_design(sigma: float, *, mesh: MeshSpec | PhaseLayout = DESIGN_MESH,
     start = time.perf_counter()
     systems = mesh.systems()
     guess, start_iters = _start(mesh, systems, sigma)
-    sol, ok, iters, res = _solve_from(systems, sigma, guess)
-    if not ok and start_iters:
+    result = _solve_from(systems, sigma, guess)
+    if not result.success and start_iters:
         # The start mesh's answer did not carry over: the closed-profile guess, directly.
         start_iters = 0
-        sol, ok, iters, res = _solve_from(systems, sigma, initial_guess(systems.mesh, sigma))
+        result = _solve_from(systems, sigma, initial_guess(systems.mesh, sigma))
     steps = 0
-    if not ok:
+    if not result.success:
         # Fallback: continue in Sigma from a solved smaller Sigma.
-        sol, ok, iters, res, steps = _continue_in_sigma(systems, sigma)
-    if not ok:
-        raise ConvergenceError(
-            f"design shape for sigma = {sigma:g} did not converge",
-            {"iterations": iters, "residual": res, "continuation_steps": steps})
-    return _design_shape(mesh, sigma, sol, iters, res, steps, start_iters,
-                         time.perf_counter() - start)
+        result, steps = _continue_in_sigma(systems, sigma)
+    if not result.success:
+        raise ConvergenceError(f"design shape for sigma = {sigma:g} did not converge", result,
+                               continuation_steps=steps)
+    return _design_shape(mesh, sigma, result, steps, start_iters, time.perf_counter() - start)
 
 
 def _start(mesh: MeshSpec, systems: Systems, sigma: float) -> tuple[np.ndarray, int]:
@@ -182,12 +188,12 @@ def _start(mesh: MeshSpec, systems: Systems, sigma: float) -> tuple[np.ndarray, 
     if mesh.intervals <= START_MESH.intervals:
         return initial_guess(systems.mesh, sigma), 0
     coarse = START_MESH.systems()
-    sol, ok, iters, _ = _solve_from(coarse, sigma, initial_guess(coarse.mesh, sigma))
-    if not ok:
+    result = _solve_from(coarse, sigma, initial_guess(coarse.mesh, sigma))
+    if not result.success:
         return initial_guess(systems.mesh, sigma), 0
     ns = N_STATES * coarse.mesh.n_points
-    x = _prolongation(mesh) @ sol[:ns].reshape(-1, N_STATES)
-    return np.concatenate((x.ravel(), [sol[ns]])), iters
+    x = _prolongation(mesh) @ result.x[:ns].reshape(-1, N_STATES)
+    return np.concatenate((x.ravel(), [result.x[ns]])), result.nit
 
 
 @lru_cache(maxsize=8)
@@ -203,40 +209,28 @@ def _prolongation(mesh: MeshSpec) -> np.ndarray:
     return out
 
 
-def _solve_from(systems: Systems, sigma: float,
-                guess: np.ndarray) -> tuple[np.ndarray, bool, int, float]:
+def _solve_from(systems: Systems, sigma: float, guess: np.ndarray) -> NewtonResult:
     lam = np.array([lam_from_sigma(sigma)])
-    sol, ok, iters, res = solve(systems.design, systems.design_residual, guess, lam)
+    result = solve(systems.design, systems.design_residual, guess, lam)
     ns = N_STATES * systems.mesh.n_points
-    ok = ok and _is_physical(sol[:ns].reshape(-1, N_STATES).T) and sol[ns] > 0
-    return sol, ok, iters, res
+    sol = result.x
+    return result.accepted_if(_is_physical(sol[:ns].reshape(-1, N_STATES).T) and sol[ns] > 0)
 
 
-def _continue_in_sigma(systems: Systems, sigma: float) -> tuple[np.ndarray, bool, int, float, int]:
-    """Natural continuation in Sigma from 0, with step halving on failure."""
-    base = 0.0
-    sol, ok, iters, res = _solve_from(systems, base, initial_guess(systems.mesh, base))
-    steps, step = 0, 0.25
-    while ok and base < sigma and steps < 200:
-        nxt = min(sigma, base + step)
-        cand, ok_n, iters, res = _solve_from(systems, nxt, sol)
-        steps += 1
-        if ok_n:
-            base, sol, step = nxt, cand, step * 1.5
-        else:
-            step *= 0.5
-            if step < 1e-4:
-                ok = False
-    ok = ok and base == sigma
-    return sol, ok, iters, res, steps
+def _continue_in_sigma(systems: Systems, sigma: float) -> tuple[NewtonResult, int]:
+    """Natural continuation in Sigma from 0, with step halving on failure.
+
+    Returns the last accepted solve (or the last failed one) and the steps taken.
+    """
+    return natural_continuation(lambda value, guess: _solve_from(systems, value, guess),
+                                initial_guess(systems.mesh, 0.0), sigma, 0.25)
 
 
-def _design_shape(mesh: MeshSpec, sigma: float, sol: np.ndarray, iters: int, res: float,
-                  steps: int, start_iters: int, seconds: float) -> DesignShape:
+def _design_shape(mesh: MeshSpec, sigma: float, result: NewtonResult, steps: int,
+                  start_iters: int, seconds: float) -> DesignShape:
     ns = N_STATES * mesh.mesh().n_points
-    x = sol[:ns].reshape(-1, N_STATES).T
-    diag = SolverDiagnostics("collocation-newton", 0, "converged", iters, res,
-                             continuation_steps=steps, seconds=seconds,
-                             start_iterations=start_iters)
-    return DesignShape.converged(diag, sigma=sigma, tau=1.0, a=0.0, length=float(sol[ns]),
+    x = result.x[:ns].reshape(-1, N_STATES).T
+    diag = SolverDiagnostics.of(result, "collocation-newton", continuation_steps=steps,
+                                seconds=seconds, start_iterations=start_iters)
+    return DesignShape.converged(diag, sigma=sigma, tau=1.0, a=0.0, length=float(result.x[ns]),
                                  mesh_spec=mesh, states=x, design_radius=x[2])

@@ -17,7 +17,7 @@ from .errors import ConvergenceError, InputError
 from .model import N_STATES, is_natural, lam_from_sigma
 from .phased import PhasedMeshSpec, PhaseLayout, layout_for, phase_bounds, weight_parameters
 from .shape import DesignShape, SolverDiagnostics
-from .system import MeshSpec, solve
+from .system import MeshSpec, NewtonResult, natural_continuation, solve
 from .weight import WeightModel
 
 
@@ -55,31 +55,32 @@ def solve_phased_design(sigma: float, weight: WeightModel,
     # grading wherever the edges end up, so the layout is drawn once.
     x = plain_x(PhasedMeshSpec(layout, tuple(bounds.tolist())))
     guess = np.concatenate((x.ravel(), [l_plain]))
-    sol, ok, iters, res, steps = _solve_with_continuation(layout, sigma, weight, guess)
-    for _ in range(_RELAYOUTS if ok and not isinstance(mesh, PhaseLayout) else 0):
+    result, steps = _solve_with_continuation(layout, sigma, weight, guess)
+    for _ in range(_RELAYOUTS if result.success and not isinstance(mesh, PhaseLayout) else 0):
         # Heavy or long caps may move the edges far from where the layout put
         # them (l grows): a phase drawn short may have grown long. Redraw the
         # layout for the solved edges when its interval counts change, and re-solve.
+        sol = result.x
         new = layout_for(mesh, phase_bounds(weight, float(sol[-1])))
         if new.counts == layout.counts:
             break
         at = phase_bounds(weight, float(sol[-1]))
         x = layout.mesh(at).evaluate(sol[:-1].reshape(-1, N_STATES).T, new.mesh(at).point_t())
-        sol, ok, iters, res = _solve(new, sigma, weight, np.concatenate((x.T.ravel(), sol[-1:])))
+        result = _solve(new, sigma, weight, np.concatenate((x.T.ravel(), sol[-1:])))
         layout = new
-        if not ok:
+        if not result.success:
             break
-    length = float(sol[-1])
-    if ok and weight.longest_cap >= length:
+    length = float(result.x[-1])
+    if result.success and weight.longest_cap >= length:
         _too_long(weight, length)
-    if not ok:
+    if not result.success:
         raise ConvergenceError(
             f"design shape for sigma = {sigma:g} with caps and tapes did not converge",
-            {"iterations": iters, "residual": res, "continuation_steps": steps})
-    x = sol[:-1].reshape(-1, N_STATES).T
+            result, continuation_steps=steps)
+    x = result.x[:-1].reshape(-1, N_STATES).T
     spec = PhasedMeshSpec(layout, tuple(phase_bounds(weight, length).tolist()))
-    diag = SolverDiagnostics("collocation-newton-phased", 0, "converged", iters, res,
-                             continuation_steps=steps, seconds=time.perf_counter() - start)
+    diag = SolverDiagnostics.of(result, "collocation-newton-phased", continuation_steps=steps,
+                                seconds=time.perf_counter() - start)
     return DesignShape.converged(diag, sigma=sigma, tau=1.0, a=0.0, length=length,
                                  mesh_spec=spec, states=x, design_radius=x[2], weight=weight)
 
@@ -105,11 +106,11 @@ def _plain_start(sigma: float):
     from .design import START_MESH, _prolongation, _solve_from, initial_guess, solve_design
 
     coarse = START_MESH.systems()
-    sol, ok, _, _ = _solve_from(coarse, sigma, initial_guess(coarse.mesh, sigma))
-    if ok:
+    result = _solve_from(coarse, sigma, initial_guess(coarse.mesh, sigma))
+    if result.success:
         ns = N_STATES * coarse.mesh.n_points
-        states = sol[:ns].reshape(-1, N_STATES)
-        return float(sol[ns]), lambda spec: _prolongation(spec) @ states
+        states = result.x[:ns].reshape(-1, N_STATES)
+        return float(result.x[ns]), lambda spec: _prolongation(spec) @ states
     plain = solve_design(sigma)
 
     def on(spec: PhasedMeshSpec) -> np.ndarray:
@@ -124,32 +125,20 @@ def _too_long(weight: WeightModel, length: float) -> None:
 
 
 def _solve(layout: PhaseLayout, sigma: float, weight: WeightModel,
-           guess: np.ndarray) -> tuple[np.ndarray, bool, int, float]:
+           guess: np.ndarray) -> NewtonResult:
     systems = layout.systems()
     params = np.concatenate(([lam_from_sigma(sigma)], weight_parameters(weight)))
-    sol, ok, iters, res = solve(systems.design, systems.design_residual, guess, params)
-    x = sol[:-1].reshape(-1, N_STATES).T
+    result = solve(systems.design, systems.design_residual, guess, params)
+    x = result.x[:-1].reshape(-1, N_STATES).T
     # The bottom phase must keep a positive length: l beyond the longest cap.
-    ok = ok and is_natural(x, 0.0, -1e-10) and sol[-1] > weight.longest_cap
-    return sol, ok, iters, res
+    return result.accepted_if(is_natural(x, 0.0, -1e-10) and result.x[-1] > weight.longest_cap)
 
 
 def _solve_with_continuation(layout: PhaseLayout, sigma: float, weight: WeightModel,
-                             guess: np.ndarray) -> tuple[np.ndarray, bool, int, float, int]:
+                             guess: np.ndarray) -> tuple[NewtonResult, int]:
     """Newton at full weight; else continuation in the weight scale from 0 with step halving."""
-    sol, ok, iters, res = _solve(layout, sigma, weight, guess)
-    if ok:
-        return sol, ok, iters, res, 0
-    alpha, step, steps = 0.0, 0.25, 0
-    sol, ok, iters, res = _solve(layout, sigma, weight.scaled(0.0), guess)
-    while ok and alpha < 1.0 and steps < 200:
-        nxt = min(1.0, alpha + step)
-        cand, ok_n, iters, res = _solve(layout, sigma, weight.scaled(nxt), sol)
-        steps += 1
-        if ok_n:
-            alpha, sol, step = nxt, cand, step * 1.5
-        elif step < 1e-4:
-            ok = False
-        else:
-            step *= 0.5
-    return sol, ok and alpha == 1.0, iters, res, steps
+    result = _solve(layout, sigma, weight, guess)
+    if result.success:
+        return result, 0
+    return natural_continuation(
+        lambda alpha, start: _solve(layout, sigma, weight.scaled(alpha), start), guess, 1.0, 0.25)

@@ -144,8 +144,8 @@ def solve_elastica(stations: int = 401) -> Elastica:
     sol = solve_ivp(_rhs, (0.0, _S_MAX), [math.pi / 2, 0.0, 0.0, 0.0, 0.0], method="DOP853",
                     rtol=_RTOL, atol=_ATOL, events=(axis, equator), dense_output=True)
     if sol.status != 1 or sol.t_events[0].size != 1 or sol.t_events[1].size != 1:
-        raise ConvergenceError("the elastica did not return to the axis",
-                               {"status": sol.status, "message": sol.message})
+        raise ConvergenceError(f"the elastica did not return to the axis (solve_ivp status "
+                               f"{sol.status}: {sol.message})")
     length = float(sol.t_events[0][0])
     end = sol.y_events[0][0]
     r_max = float(sol.y_events[1][0][1])

@@ -14,7 +14,7 @@ from .collocation import CollocationMesh
 from .errors import InputError
 from .model import lam_from_sigma
 from .profile import Meridian, readonly
-from .system import MeshSpec
+from .system import MeshSpec, NewtonResult
 from .weight import UNIFORM, WeightModel
 
 if TYPE_CHECKING:
@@ -30,7 +30,9 @@ class SolverDiagnostics:
     method : str
         Which solver produced the result.
     status : int
-        0 converged; anything else is a failure (never returned in a shape).
+        The status of the Newton solve that produced the shape
+        (:data:`envelope.system.MESSAGES`); a shape is only ever returned with 0,
+        converged.
     message : str
         Words for ``status``.
     iterations : int
@@ -57,6 +59,12 @@ class SolverDiagnostics:
     continuation_steps: int = 0
     seconds: float = math.nan
     start_iterations: int = 0
+
+    @classmethod
+    def of(cls, result: NewtonResult, method: str, **figures: Any) -> SolverDiagnostics:
+        """The diagnostics of the Newton solve ``result`` that produced a shape."""
+        return cls(method, result.status, result.message, result.nit, result.residual,
+                   **figures)
 
 
 @dataclass(frozen=True)

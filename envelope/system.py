@@ -13,14 +13,20 @@ Three square systems share one set of collocation and continuity equations
 
 Each is solved with CasADi's Newton rootfinder: the system is square, and
 Newton on it was about 10x faster than IPOPT on the same equations (SPEC
-section 9), with no tuning. The linear solver is dense QR: on these systems
-(a few hundred unknowns) it measured faster than sparse LU.
+section 9), with no tuning. The linear solver is CasADi's ``qr``, a sparse QR
+factorisation of the exact Jacobian: on these systems (a few hundred
+unknowns) it measured faster than ``csparse`` (sparse LU) and ``mumps``.
+
+:func:`solve` returns one :class:`NewtonResult` for every solve; the callers'
+own acceptance checks (a natural meridian, a step forward in tau) reject it
+with their own status code (:meth:`NewtonResult.rejected`).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 from functools import cached_property, lru_cache
 
 import casadi as ca
@@ -268,17 +274,115 @@ def _buffered(fn: ca.Function) -> _Buffered:
     return b
 
 
-def solve(fn: ca.Function, residual: ca.Function, guess: np.ndarray,
-          params: np.ndarray, tol: float = 1e-9) -> tuple[np.ndarray, bool, int, float]:
-    """Run one Newton solve; return (solution, converged, iterations, max |residual|).
+#: Status codes of :class:`NewtonResult` and their messages (as scipy's ``BVPResult``).
+CONVERGED = 0
+ITERATION_LIMIT = 1
+NOT_REDUCED = 2
+UNPHYSICAL = 3
+BACKWARD = 4
+MESSAGES = {
+    CONVERGED: "converged",
+    ITERATION_LIMIT: "iteration limit reached",
+    NOT_REDUCED: "residual not reduced below the tolerance, or not finite",
+    UNPHYSICAL: "not a natural meridian (theta0, Q or r out of range)",
+    BACKWARD: "continuation step went backward in tau",
+}
 
-    Converged means CasADi reports success and the residual, evaluated
+
+@dataclass(frozen=True)
+class NewtonResult:
+    """The outcome of one Newton solve.
+
+    Attributes
+    ----------
+    x : ndarray
+        The returned point (the last iterate when the solve failed), read-only.
+    status : int
+        A key of :data:`MESSAGES`: 0 converged, 1 iteration limit reached,
+        2 residual not reduced below the tolerance or not finite; 3 and 4 are
+        set by the callers' checks (:meth:`rejected`).
+    nit : int
+        Newton iterations.
+    residual : float
+        Max absolute residual, evaluated afresh at ``x``.
+    """
+
+    x: np.ndarray = field(repr=False)
+    status: int
+    nit: int
+    residual: float
+
+    def __post_init__(self) -> None:
+        self.x.setflags(write=False)
+
+    @property
+    def success(self) -> bool:
+        """Converged: CasADi reports success and the residual is finite and below the tolerance."""
+        return self.status == CONVERGED
+
+    @property
+    def message(self) -> str:
+        """Words for :attr:`status`."""
+        return MESSAGES[self.status]
+
+    def rejected(self, status: int) -> NewtonResult:
+        """The same solve, failed with ``status`` by a check of the caller."""
+        return replace(self, status=status)
+
+    def accepted_if(self, condition: bool, status: int = UNPHYSICAL) -> NewtonResult:
+        """This result if it converged and ``condition`` holds; else rejected with ``status``."""
+        return self if condition or not self.success else self.rejected(status)
+
+
+def solve(fn: ca.Function, residual: ca.Function, guess: np.ndarray,
+          params: np.ndarray, tol: float = 1e-9) -> NewtonResult:
+    """Run one Newton solve from ``guess``.
+
+    It converged when CasADi reports success and the residual, evaluated
     afresh at the solution, is finite and below ``tol`` (a non-finite entry
-    of the solution makes it non-finite too).
+    of the solution makes it non-finite too: CasADi may report success there).
     """
     newton = _buffered(fn)
     sol = newton(guess, params)[0].copy()
     stats = newton.buffer.stats()
     res = float(_buffered(residual)(sol, params)[0][0])
-    ok = bool(stats.get("success", False)) and math.isfinite(res) and res < tol
-    return sol, ok, int(stats.get("iter_count", -1)), res
+    if stats.get("return_status") == "max_iteration_reached":
+        status = ITERATION_LIMIT
+    elif stats.get("success", False) and math.isfinite(res) and res < tol:
+        status = CONVERGED
+    else:
+        status = NOT_REDUCED
+    return NewtonResult(sol, status, int(stats.get("iter_count", -1)), res)
+
+
+def natural_continuation(solve_at: Callable[[float, np.ndarray], NewtonResult],
+                         guess: np.ndarray, end: float, step: float,
+                         max_steps: int = 200, min_step: float = 1e-4) -> tuple[NewtonResult, int]:
+    """Natural continuation in a parameter from 0 to ``end``: the fallback of the design solves.
+
+    ``solve_at(value, guess)`` solves at a parameter value. The first solve is
+    at 0 from ``guess``; each next one starts from the last accepted solution.
+    A step is grown 1.5x on success and halved on failure; the walk gives up
+    when it falls below ``min_step`` or after ``max_steps`` steps.
+
+    Returns
+    -------
+    (NewtonResult, int)
+        The solve at ``end`` (or the one that failed, the last accepted one
+        rejected with ITERATION_LIMIT when the steps ran out), and the steps taken.
+    """
+    value, steps = 0.0, 0
+    result = solve_at(0.0, guess)
+    while result.success and value < end and steps < max_steps:
+        nxt = min(end, value + step)
+        trial = solve_at(nxt, result.x)
+        steps += 1
+        if trial.success:
+            value, result, step = nxt, trial, step * 1.5
+        else:
+            step *= 0.5
+            if step < min_step:
+                return trial, steps
+    if result.success and value != end:
+        return result.rejected(ITERATION_LIMIT), steps
+    return result, steps

@@ -28,6 +28,7 @@ import export.atomic
 from envelope.ascent import solve_ascent
 from envelope.design import solve_design
 from envelope.errors import ConvergenceError
+from envelope.system import NOT_REDUCED
 from export.atomic import write_files
 from export.cli import EXIT_CONVERGENCE, EXIT_FAILURE, main
 from export.job import run_job
@@ -180,8 +181,8 @@ def ascent_fails(monkeypatch):
     real = envelope.ascent.solve
 
     def failing(fn, residual, guess, params, tol=1e-9):
-        sol, ok, iters, res = real(fn, residual, guess, params, tol)
-        return sol, ok and fn.name() == "design", iters, res
+        result = real(fn, residual, guess, params, tol)
+        return result.accepted_if(fn.name() == "design", NOT_REDUCED)
 
     monkeypatch.setattr(envelope.ascent, "solve", failing)
 
@@ -223,8 +224,7 @@ def test_failed_design_solve_of_the_walker_start_raises(monkeypatch):
     real = envelope.ascent.solve
 
     def failing(fn, residual, guess, params, tol=1e-9):
-        sol, _, iters, res = real(fn, residual, guess, params, tol)
-        return sol, False, iters, res
+        return real(fn, residual, guess, params, tol).rejected(NOT_REDUCED)
 
     design = solve_design(0.5)
     monkeypatch.setattr(envelope.ascent, "solve", failing)

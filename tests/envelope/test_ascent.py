@@ -20,7 +20,7 @@ from envelope.ascent import TAU_MAX, solve_ascent, solve_ascent_series
 from envelope.errors import ConvergenceError, InputError
 from envelope.shape import AscentShape
 from envelope.shooting import shoot_ascent
-from envelope.system import ASCENT_MESH, DESIGN_MESH
+from envelope.system import ASCENT_MESH, DESIGN_MESH, NOT_REDUCED, NewtonResult
 from tests.helpers import read_reference
 
 BAGINSKI = read_reference("ascent_sigma_0_4.csv")
@@ -217,7 +217,7 @@ def test_convergence_error_carries_diagnostics(design_at, monkeypatch) -> None:
     def failing(fn, residual, guess, params, tol=1e-9):
         if fn is systems.design:  # let the design re-solve on the ascent mesh pass
             return real_solve(fn, residual, guess, params, tol)
-        return np.asarray(guess, dtype=float), False, 10, 1.0
+        return NewtonResult(np.array(guess, dtype=float), NOT_REDUCED, 10, 1.0)
 
     monkeypatch.setattr(ascent_module, "solve", failing)
     with pytest.raises(ConvergenceError, match=r"tau = 2.*did not converge") as info:

@@ -238,8 +238,8 @@ def test_a_mesh_that_misses_the_cap_edges_falls_to_first_order():
         guess = np.concatenate((np.vstack((p.theta, p.Q, p.r, p.z)).T.ravel(), [phased.a]))
         params = np.concatenate(([d.lam, math.log(tau), d.length], omega))
         systems = spec.systems()
-        sol, ok, _, _ = solve(systems.ascent, systems.ascent_residual, guess, params)
-        assert ok
-        errors.append(abs(sol[-1] - sh.a))
+        result = solve(systems.ascent, systems.ascent_residual, guess, params)
+        assert result.success
+        errors.append(abs(result.x[-1] - sh.a))
     assert min(errors) > 1e-5  # a million times the phased solve's error
     assert errors[0] / errors[-1] < 20  # four times the intervals: order 8 would give 65536

@@ -18,7 +18,7 @@ import envelope.design as design_module
 from envelope.design import SIGMA_MAX, solve_design
 from envelope.errors import ConvergenceError, InputError
 from envelope.model import BASE_VERTICAL_TENSION, shape_rhs
-from envelope.system import ASCENT_MESH, DESIGN_MESH, MeshSpec
+from envelope.system import ASCENT_MESH, DESIGN_MESH, NOT_REDUCED, MeshSpec, NewtonResult
 from tests.helpers import read_reference
 
 SMALLEY = read_reference("design_sigma_0_1.csv")
@@ -226,7 +226,7 @@ def test_convergence_error_carries_diagnostics(monkeypatch: pytest.MonkeyPatch) 
 
     def failing_solve(fn, residual, guess, params, tol=1e-9):
         calls.append(1)
-        return np.asarray(guess, dtype=float), False, 40, 1.0
+        return NewtonResult(np.array(guess, dtype=float), NOT_REDUCED, 40, 1.0)
 
     # design.py calls the name it imported from envelope.system.
     monkeypatch.setattr(design_module, "solve", failing_solve)

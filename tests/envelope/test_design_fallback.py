@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import envelope.design as design
-from envelope.system import DESIGN_MESH, START_MESH
+from envelope.system import DESIGN_MESH, NOT_REDUCED, START_MESH
 
 
 def _same_shape(a, b) -> None:
@@ -39,8 +39,8 @@ def test_plain_guess_when_the_start_mesh_fails(monkeypatch):
 
     def coarse_fails(systems, sigma, guess):
         seen.append(systems.mesh.intervals)
-        sol, ok, iters, res = real(systems, sigma, guess)
-        return sol, ok and systems.mesh.intervals != START_MESH.intervals, iters, res
+        return real(systems, sigma, guess).accepted_if(
+            systems.mesh.intervals != START_MESH.intervals, NOT_REDUCED)
 
     monkeypatch.setattr(design, "_solve_from", coarse_fails)
     fallback = design.solve_design(2.5)
@@ -56,12 +56,12 @@ def test_continuation_in_sigma_when_the_direct_solves_fail(monkeypatch):
     calls = {"fine at 2.5": 0}
 
     def direct_fails(systems, sigma, guess):
-        sol, ok, iters, res = real(systems, sigma, guess)
+        result = real(systems, sigma, guess)
         if systems.mesh.intervals == DESIGN_MESH.intervals and sigma == 2.5:
             calls["fine at 2.5"] += 1
             # From the start mesh's answer and from the plain guess: both fail.
-            ok = ok and calls["fine at 2.5"] > 2
-        return sol, ok, iters, res
+            result = result.accepted_if(calls["fine at 2.5"] > 2, NOT_REDUCED)
+        return result
 
     monkeypatch.setattr(design, "_solve_from", direct_fails)
     fallback = design.solve_design(2.5)

@@ -7,8 +7,10 @@ import math
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
+from envelope.system import NOT_REDUCED, NewtonResult
 from export.cli import EXIT_CONVERGENCE, EXIT_INPUT, main
 from tests.helpers import NOT_CONVERGED, assert_one_line, read_reference_floats
 
@@ -63,8 +65,9 @@ def test_shape_plot_writes_png(tmp_path, capsys):
 def test_convergence_failure_exit_3(monkeypatch, capsys):
     import envelope.design as design
 
-    monkeypatch.setattr(design, "_solve_from", lambda *a: (None, False, 40, 1.0))
-    monkeypatch.setattr(design, "_continue_in_sigma", lambda *a: (None, False, 40, 1.0, 3))
+    failed = NewtonResult(np.zeros(0), NOT_REDUCED, 40, 1.0)
+    monkeypatch.setattr(design, "_solve_from", lambda *a: failed)
+    monkeypatch.setattr(design, "_continue_in_sigma", lambda *a: (failed, 3))
     code = main(["shape", "--sigma", "0.5"])
     assert_one_line(code, capsys.readouterr().err, EXIT_CONVERGENCE, "did not converge",
                     "iterations = 40", startswith=NOT_CONVERGED)
