@@ -28,7 +28,8 @@ from .validate import check_real
 from .weight import WeightModel
 
 #: Largest Sigma accepted. The solver reaches Sigma = 4 with the default mesh;
-#: beyond that theta0 is within 0.1 degree of 90 and the shape is the elastica.
+#: beyond that theta0 is within 0.1 degree of 90. (The shape does not become the
+#: elastica there: it is closest to it near Sigma = 2, docs/model.md#elastica.)
 SIGMA_MAX = 4.0
 
 

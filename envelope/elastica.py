@@ -1,4 +1,4 @@
-"""The Euler elastica: the Mylar (Taylor) balloon, the large-Sigma limit of the natural shape.
+"""The Euler elastica: the Mylar (Taylor) balloon, a weightless film's shape and a check.
 
 A weightless, inextensible film under a constant differential pressure that
 carries meridional tension only takes the shape of an Euler elastica: the
@@ -10,10 +10,14 @@ With the arc length ``s`` scaled so that
 and ``theta(0) = pi/2``, ``r(0) = z(0) = 0`` (the film leaves the axis
 horizontally), the first integral ``cos(theta) = r**2 / 2`` gives the largest
 radius ``r_max = sqrt(2)`` exactly, and the height / diameter is
-``0.5990701173677961`` (a lemniscate constant). As the film weight grows the
-normalised natural shape (``r`` and ``z`` divided by the meridian length)
-tends to this curve (SPEC section 2), which is why it is solved here on its
-own, independently of the natural-shape solvers, as a check on them.
+``0.5990701173677961`` (a lemniscate constant). The normalised natural shape
+(``r`` and ``z`` divided by the meridian length) comes closest to this curve
+near Sigma = 2 and does not tend to it as Sigma grows: its large-Sigma limit
+has height / diameter 0.59645 and ``V/l**3`` 0.152281 (the elastica's are
+0.59907 and 0.1523155), because the hydrostatic head and the film weight both
+stay in the limit equations (docs/model.md#elastica). The elastica is solved
+here on its own, independently of the natural-shape solvers, as a check on
+them.
 
 The meridian is integrated by scipy's DOP853 from the base until it meets the
 axis again. By symmetry about the equator the tangent is ``-pi/2`` there;
