@@ -330,38 +330,40 @@ def load_table(
     shape = balloon.design if shape is None else shape
     _check_shape_of(balloon, shape)
 
-    weight, lam_m, b_d = balloon.weight, balloon.length_scale, balloon.specific_buoyancy
+    si = balloon.scales
     p = shape.sample(m)
     # The gore width is that of the design gore (what is cut) at the same arc
     # length, from the design solution itself.
     r_d = p.r if shape is balloon.design else balloon.design.sample(p.s).r
     z = p.z.copy()
     z[0] = 0.0  # the base is the origin by the boundary condition (not 1e-22)
-    per_tendon = 2.0 * math.pi * weight / n
+    per_tendon = si.per_tendon(n)
     q_max, s_max = _max_on_polynomial(shape, p.s, p.Q)
     z_max = float(shape.sample(np.array([s_max])).z[0])
     theta0 = shape.theta0
     load_base = per_tendon * shape.tension_base
     tau, a = float(shape.tau), float(shape.a)
-    si = AscentState(altitude, shape, balloon)  # the SI figures of the shape
-    design_area = shape.design_area * lam_m**2
+    state = AscentState(altitude, shape, balloon)  # the SI figures of the shape
+    design_area = si.area(shape.design_area)
+    s_m = si.length(p.s)
     return LoadTable(
         altitude=altitude, sigma=float(shape.sigma), tau=tau, n_tendons=n,
-        s=p.s * lam_m, r=np.maximum(p.r, 0.0) * lam_m, z=z * lam_m,
-        theta_deg=np.degrees(p.theta), Q=p.Q * weight, tendon_load=p.Q * per_tendon,
-        pressure=tau * b_d * lam_m * (z + a),
-        gore_width=2.0 * math.pi * np.maximum(r_d, 0.0) * lam_m / n,
-        payload_weight=weight, length_scale=lam_m, specific_buoyancy=b_d,
-        theta0_deg=math.degrees(theta0), a=a, zero_pressure_level=si.zero_pressure_level + 0.0,
-        length=shape.length * lam_m, height=si.height, diameter=si.diameter,
-        cross_section=si.cross_section, volume=si.volume, area=shape.area * lam_m**2,
-        design_area=design_area, gross_lift=tau * b_d * si.volume,
-        film_weight=balloon.areal_density * G0 * design_area, apex_pressure=si.apex_pressure,
+        s=s_m, r=si.length(np.maximum(p.r, 0.0)), z=si.length(z),
+        theta_deg=np.degrees(p.theta), Q=si.force(p.Q), tendon_load=si.tendon_load(p.Q, n),
+        pressure=si.pressure(tau, z, a),
+        gore_width=2.0 * math.pi * np.maximum(r_d, 0.0) * si.length_scale / n,
+        payload_weight=si.weight, length_scale=si.length_scale,
+        specific_buoyancy=si.specific_buoyancy, theta0_deg=math.degrees(theta0), a=a,
+        zero_pressure_level=state.zero_pressure_level,
+        length=si.length(shape.length), height=state.height, diameter=state.diameter,
+        cross_section=state.cross_section, volume=state.volume, area=si.area(shape.area),
+        design_area=design_area, gross_lift=tau * si.specific_buoyancy * state.volume,
+        film_weight=balloon.areal_density * G0 * design_area, apex_pressure=state.apex_pressure,
         tendon_load_base=load_base, tendon_load_apex=per_tendon * shape.tension_apex,
-        tendon_load_max=per_tendon * q_max, s_at_max=s_max * lam_m, z_at_max=z_max * lam_m,
-        base_vertical_force=n * load_base * math.cos(theta0),
-        **build_fields(balloon, shape, p.s * lam_m, p.Q * per_tendon,
-                         per_tendon * q_max, s_max * lam_m, fits),
+        tendon_load_max=per_tendon * q_max, s_at_max=si.length(s_max),
+        z_at_max=si.length(z_max), base_vertical_force=n * load_base * math.cos(theta0),
+        **build_fields(balloon, shape, s_m, p.Q * per_tendon,
+                         per_tendon * q_max, si.length(s_max), fits),
     )
 
 

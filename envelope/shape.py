@@ -14,6 +14,7 @@ from .collocation import CollocationMesh
 from .errors import InputError
 from .model import lam_from_sigma
 from .profile import Meridian, readonly
+from .scales import Scales
 from .system import MeshSpec, NewtonResult
 from .weight import UNIFORM, WeightModel
 
@@ -349,9 +350,9 @@ class Shape:
             p = self.sample(stations)
         else:
             p = self.sample(np.asarray(stations, dtype=float) * self.length)
-        pressure = self.tau * specific_buoyancy * length_scale * (p.z + self.a)
-        return Meridian(s=p.s * length_scale, r=p.r * length_scale, z=p.z * length_scale,
-                        theta=p.theta, tension=p.Q * weight, pressure=pressure)
+        si = Scales(weight, length_scale, specific_buoyancy)
+        return Meridian(s=si.length(p.s), r=si.length(p.r), z=si.length(p.z), theta=p.theta,
+                        tension=si.force(p.Q), pressure=si.pressure(self.tau, p.z, self.a))
 
     def summary(self) -> dict[str, float]:
         """The JSON object of SPEC section 7 (nondimensional)."""

@@ -22,6 +22,7 @@ from .design_phased import CapTooLongError
 from .errors import InputError
 from .model import TWO_PI_CBRT
 from .profile import Meridian
+from .scales import Scales, no_negative_zero
 from .shape import DesignShape, Shape
 from .validate import check_real
 
@@ -41,8 +42,8 @@ def shape_factor(payload_mass: float, areal_density: float, specific_buoyancy: f
         b_d at float, N/m^3.
     """
     weight = payload_mass * G0
-    lam_m = (weight / specific_buoyancy) ** (1.0 / 3.0)
-    return TWO_PI_CBRT * areal_density * G0 / (specific_buoyancy * lam_m)
+    length_scale = Scales.of(weight, specific_buoyancy).length_scale
+    return TWO_PI_CBRT * areal_density * G0 / (specific_buoyancy * length_scale)
 
 
 @dataclass(frozen=True)
@@ -86,9 +87,14 @@ class SizedBalloon:
         return self.payload_mass * G0
 
     @property
+    def scales(self) -> Scales:
+        """L, lambda and b_d: every conversion of the nondimensional shapes to SI."""
+        return Scales.of(self.weight, self.specific_buoyancy)
+
+    @property
     def length_scale(self) -> float:
         """lambda = (L/b_d)^(1/3), m."""
-        return (self.weight / self.specific_buoyancy) ** (1.0 / 3.0)
+        return self.scales.length_scale
 
     @property
     def sigma(self) -> float:
@@ -97,27 +103,27 @@ class SizedBalloon:
     @property
     def volume(self) -> float:
         """Design (float) volume, m^3."""
-        return self.design.volume * self.length_scale**3
+        return self.scales.volume(self.design.volume)
 
     @property
     def area(self) -> float:
         """Envelope surface area, m^2."""
-        return self.design.area * self.length_scale**2
+        return self.scales.area(self.design.area)
 
     @property
     def meridian_length(self) -> float:
         """Meridian (gore) length, base to apex, m."""
-        return self.design.length * self.length_scale
+        return self.scales.length(self.design.length)
 
     @property
     def height(self) -> float:
         """Height of the inflated envelope, base to apex, m."""
-        return self.design.height * self.length_scale
+        return self.scales.length(self.design.height)
 
     @property
     def diameter(self) -> float:
         """Largest diameter at float, m."""
-        return 2.0 * self.design.r_max * self.length_scale
+        return self.scales.length(2.0 * self.design.r_max)
 
     @property
     def film_mass(self) -> float:
@@ -129,8 +135,8 @@ class SizedBalloon:
         """Mass of each cap, kg: its areal density times the design area it covers."""
         if self.build is None:
             return ()
-        d, lam_m = self.design, self.length_scale
-        return tuple(rho * d.design_area_above(d.length - c / lam_m) * lam_m**2
+        d, length_scale = self.design, self.length_scale
+        return tuple(rho * d.design_area_above(d.length - c / length_scale) * length_scale**2
                      for c, rho in self.build.caps)
 
     @property
@@ -174,8 +180,9 @@ class SizedBalloon:
     def meridian(self, shape: Shape | None = None,
                  stations: int | np.ndarray = 401) -> Meridian:
         """The design shape (or an ascent shape of it) in SI units (see :meth:`Shape.meridian`)."""
-        return (shape or self.design).meridian(self.length_scale, self.weight,
-                                               self.specific_buoyancy, stations)
+        si = self.scales
+        return (shape or self.design).meridian(si.length_scale, si.weight, si.specific_buoyancy,
+                                               stations)
 
     def summary(self) -> dict[str, float | str | None]:
         """Figures of the float shape in SI units."""
@@ -271,15 +278,15 @@ def _solve_built(sigma: float, mass: float, areal_density: float, b_d: float,
     """The design shape, with the caps and tapes of ``build`` where they lie."""
     if build is None:
         return solve_design(sigma)
-    lam_m = (mass * G0 / b_d) ** (1.0 / 3.0)
-    weight = build.weight_model(areal_density, lam_m)
+    length_scale = Scales.of(mass * G0, b_d).length_scale
+    weight = build.weight_model(areal_density, length_scale)
     try:
         return solve_design(sigma, weight=weight)
     except CapTooLongError as exc:
         # The longest cap reaches the base: name it as the mission does, with the
         # meridian length it must stay below.
         i = max(range(len(build.caps)), key=lambda k: build.caps[k][0])
-        length = exc.length * lam_m
+        length = exc.length * length_scale
         raise InputError(
             f"caps[{i}].length = {build.caps[i][0]:g} m is out of range; allowed (0, "
             f"{length:.6g}) m, the meridian length: a cap cannot reach the base",
@@ -310,34 +317,32 @@ class AscentState:
     @property
     def zero_pressure_level(self) -> float:
         """Height of the zero-pressure level above the base, m (``-a*lambda``)."""
-        return -self.shape.a * self.balloon.length_scale
+        return no_negative_zero(self.balloon.scales.length(-self.shape.a))
 
     @property
     def height(self) -> float:
         """Base to apex, m."""
-        return self.shape.height * self.balloon.length_scale
+        return self.balloon.scales.length(self.shape.height)
 
     @property
     def diameter(self) -> float:
         """Largest diameter, m."""
-        return 2.0 * self.shape.r_max * self.balloon.length_scale
+        return self.balloon.scales.length(2.0 * self.shape.r_max)
 
     @property
     def cross_section(self) -> float:
         """Largest cross-section pi*r_max^2, m^2 (ascent drag)."""
-        return self.shape.cross_section * self.balloon.length_scale**2
+        return self.balloon.scales.area(self.shape.cross_section)
 
     @property
     def volume(self) -> float:
         """Gas volume, m^3 (V_design / tau)."""
-        return self.shape.volume * self.balloon.length_scale**3
+        return self.balloon.scales.volume(self.shape.volume)
 
     @property
     def apex_pressure(self) -> float:
         """Differential pressure at the apex, Pa: ``tau*b_d*lambda*(z_apex + a)``."""
-        b = self.balloon
-        return self.shape.tau * b.specific_buoyancy * b.length_scale * (self.shape.height
-                                                                          + self.shape.a)
+        return self.balloon.scales.pressure(self.shape.tau, self.shape.height, self.shape.a)
 
     def summary(self) -> dict[str, float]:
         return {

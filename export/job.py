@@ -224,8 +224,7 @@ def run_job(
         "balloon.usda": b"",  # with balloon.usdc below, from one stage
         "balloon.usdc": b"",
         "profiles.png": profiles_png(family, labels),
-        "tendon_load.png": tendon_load_png(family, balloon.weight, balloon.length_scale, n,
-                                           labels),
+        "tendon_load.png": tendon_load_png(family, balloon.scales, n, labels),
         "gore.png": gore_png(gores),
         "stress.png": stress_png([tables[-1], tables[0]], ["float", "launch"],
                                  [c.length for c in mission.caps]),
@@ -265,7 +264,8 @@ def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentSta
     d = balloon.design
     n = gores.count
     float_state = states[-1]
-    apex_total = 2.0 * math.pi * d.tension_apex * balloon.weight
+    si = balloon.scales
+    apex_total = si.ring_force(d.tension_apex)
     worst = max(tables, key=lambda t: t.tendon_load_max)
     out = {
         "mission": mission.name,
@@ -295,8 +295,8 @@ def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentSta
         "gore_cut_width_m": gores.cut_width,
         "gore_film_area_m2": gores.total_cut_area,
         "gore_film_mass_kg": gores.film_mass,
-        "apex_tendon_load_N": apex_total / n,
-        "base_tendon_load_N": 2.0 * math.pi * d.tension_base * balloon.weight / n,
+        "apex_tendon_load_N": si.tendon_load(d.tension_apex, n),
+        "base_tendon_load_N": si.tendon_load(d.tension_base, n),
         "max_tendon_load_N": worst.tendon_load_max,
         "max_tendon_load_s_m": worst.s_at_max,
         "max_tendon_load_altitude_m": worst.altitude,

@@ -16,6 +16,7 @@ import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from envelope.loads import LoadTable  # noqa: E402
+from envelope.scales import Scales  # noqa: E402
 from envelope.shape import Shape  # noqa: E402
 from gores import GorePattern  # noqa: E402
 
@@ -84,14 +85,13 @@ def profiles_png(shapes: Sequence[Shape], labels: Sequence[str] | None = None,
     return _png(fig, fmt)
 
 
-def tendon_load_png(shapes: Sequence[Shape], weight: float, length_scale: float,
-                    n_tendons: int, labels: Sequence[str] | None = None,
-                    fmt: str = "png") -> bytes:
+def tendon_load_png(shapes: Sequence[Shape], scales: Scales, n_tendons: int,
+                    labels: Sequence[str] | None = None, fmt: str = "png") -> bytes:
     """Load on each tendon, ``2*pi*Q*L/N`` (N), along the meridian (m from the base)."""
     fig = Figure(figsize=(7.2, 4.4))
     ax = fig.add_subplot()
     for p, style in _curves(shapes, labels):
-        ax.plot(p.s * length_scale, 2.0 * np.pi * p.Q * weight / n_tendons, **style)
+        ax.plot(scales.length(p.s), scales.tendon_load(p.Q, n_tendons), **style)
     ax.set_xlabel("arc length from the base fitting, s (m)")
     ax.set_ylabel(f"load per tendon (N), {n_tendons} tendons")
     ax.set_title("Meridional tendon load")

@@ -41,6 +41,7 @@ from typing import Any
 
 from envelope.errors import InputError
 from envelope.loads import BUILD_FIELDS, COLUMN_FIELDS, LoadTable
+from envelope.scales import no_negative_zero
 from envelope.sizing import AscentState
 from export.atomic import write_text
 
@@ -170,7 +171,7 @@ def _plain(v: Any) -> Any:
     if v is None or isinstance(v, (bool, int, str)):
         return v
     x = float(v)
-    return x + 0.0 if math.isfinite(x) else None
+    return no_negative_zero(x) if math.isfinite(x) else None
 
 
 def _table_object(t: LoadTable) -> dict[str, Any]:

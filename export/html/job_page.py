@@ -48,7 +48,7 @@ def job_report_html(
     n = gores.count
     figures = {
         "profiles.png": profiles_png(shapes, labels, fmt="svg"),
-        "tendon_load.png": tendon_load_png(shapes, balloon.weight, balloon.length_scale, n,
+        "tendon_load.png": tendon_load_png(shapes, balloon.scales, n,
                                            labels, fmt="svg"),
         "gore.png": gore_png(gores, fmt="svg"),
     }
