@@ -5,15 +5,22 @@ at its left node and one at each of its ``d`` Gauss-Legendre points. The state
 is the Lagrange polynomial through them; the ODE is enforced at the Gauss
 points and the polynomial's end value must equal the next interval's node.
 Gauss-Legendre collocation of degree ``d`` is of order ``2d`` at the nodes.
+
+The points and matrices come from CasADi (``collocation_points``,
+``collocation_interpolators``), the weights from numpy; the solution is
+evaluated as a :class:`scipy.interpolate.BPoly` (:meth:`CollocationMesh.polynomials`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
+import casadi as ca
 import numpy as np
 from numpy.polynomial import legendre
+from scipy.interpolate import BPoly
+from scipy.special import comb
 
 from .errors import InputError
 from .profile import readonly
@@ -48,23 +55,12 @@ class CollocationMesh:
             raise InputError("mesh breaks must rise strictly from 0 to 1")
         if not 1 <= self.degree <= 9:
             raise InputError(f"collocation degree = {self.degree} is out of range; allowed [1, 9]")
-        x, w = legendre.leggauss(self.degree)
-        local = np.concatenate(([0.0], (x + 1.0) / 2.0))
-        d1 = self.degree + 1
-        deriv = np.empty((d1, d1))
-        end = np.empty(d1)
-        for j in range(d1):
-            basis = np.poly1d([1.0])
-            for m in range(d1):
-                if m != j:
-                    basis *= np.poly1d([1.0, -local[m]]) / (local[j] - local[m])
-            end[j] = basis(1.0)
-            deriv[j] = np.polyder(basis)(local)
+        local, deriv, end, weights = _coefficients(self.degree)
         object.__setattr__(self, "breaks", b)
-        object.__setattr__(self, "local", readonly(local))
-        object.__setattr__(self, "deriv", readonly(deriv))
-        object.__setattr__(self, "end", readonly(end))
-        object.__setattr__(self, "weights", readonly(w / 2.0))
+        object.__setattr__(self, "local", local)
+        object.__setattr__(self, "deriv", deriv)
+        object.__setattr__(self, "end", end)
+        object.__setattr__(self, "weights", weights)
 
     @classmethod
     def two_sided(cls, intervals: int, degree: int = 4, base_fraction: float = 0.25,
@@ -144,6 +140,30 @@ class CollocationMesh:
     def _quadrature_weights(self) -> np.ndarray:
         return readonly((self.widths[:, None] * self.weights[None, :]).ravel())
 
+    def polynomials(self, values: np.ndarray) -> BPoly:
+        """The collocation polynomials of ``values`` as one piecewise polynomial in ``t``.
+
+        In the Bernstein basis of each interval: converting the Lagrange values
+        to it is well conditioned (condition number 22 at d = 4, 760 at d = 9),
+        where the power basis of :class:`scipy.interpolate.PPoly` is not (930 and
+        7e6: 4e-10 off at d = 9). ``PPoly.from_bernstein_basis`` gives the power
+        form, e.g. for ``derivative().roots()``.
+
+        Parameters
+        ----------
+        values : ndarray, shape (m, n_points)
+            State columns as laid out by :meth:`point_t`.
+
+        Returns
+        -------
+        BPoly
+            Of degree d on the mesh's breaks, with m values per point: each
+            interval's polynomial through its d + 1 columns.
+        """
+        values = np.asarray(values, dtype=float)
+        nodes = values[:, :-1].reshape(values.shape[0], self.intervals, self.degree + 1)
+        return BPoly(np.einsum("pj,mkj->pkm", _to_bernstein(self.degree), nodes), self.breaks)
+
     def evaluate(self, values: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Evaluate the collocation polynomials at ``t``.
 
@@ -158,19 +178,42 @@ class CollocationMesh:
         -------
         ndarray, shape (m, n)
         """
-        t = np.clip(np.asarray(t, dtype=float), 0.0, 1.0)
-        k = np.clip(np.searchsorted(self.breaks, t, side="right") - 1, 0, self.intervals - 1)
-        u = (t - self.breaks[k]) / self.widths[k]
-        d1 = self.degree + 1
-        # Lagrange basis values at u for every requested point, shape (n, d+1).
-        basis = np.ones((t.size, d1))
-        for j in range(d1):
-            for m in range(d1):
-                if m != j:
-                    basis[:, j] *= (u - self.local[m]) / (self.local[j] - self.local[m])
-        cols = k[:, None] * d1 + np.arange(d1)[None, :]
-        out = np.einsum("mnj,nj->mn", values[:, cols], basis)
-        # The polynomial of the last interval reaches t = 1 exactly; use the stored
-        # apex column there so that boundary values are reproduced to the bit.
-        out[:, t == 1.0] = values[:, -1:]
-        return out
+        return evaluate(self.polynomials(values), values, t)
+
+
+def evaluate(poly: BPoly, values: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """``poly`` (from :meth:`CollocationMesh.polynomials` of ``values``) at ``t``, shape (m, n).
+
+    ``t`` is clipped to [0, 1]; at t = 1 the stored apex column is returned, so
+    that boundary values are reproduced to the bit.
+    """
+    t = np.clip(np.asarray(t, dtype=float), 0.0, 1.0)
+    out = poly(t).T
+    out[:, t == 1.0] = np.asarray(values)[:, -1:]
+    return out
+
+
+@lru_cache(maxsize=16)
+def _coefficients(degree: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Local points ``[0, c_1..c_d]``, derivative and end matrices and Gauss weights.
+
+    The points and matrices are CasADi's: ``collocation_interpolators`` gives
+    ``C[j][i]``, the derivative of basis ``i`` at point ``j`` (its transpose is
+    :attr:`CollocationMesh.deriv`), and the end values ``D``. The weights are
+    numpy's Gauss-Legendre weights: CasADi's ``collocation_coeff`` integrates
+    the Lagrange basis in monomials, which leaves its weights 4e-15 off at
+    d = 4 and 1e-11 at d = 9, where the rule should be exact to rounding.
+    """
+    tau = ca.collocation_points(degree, "legendre")
+    c, d = ca.collocation_interpolators(tau)
+    weights = legendre.leggauss(degree)[1] / 2.0
+    return (readonly(np.concatenate(([0.0], tau))), readonly(np.array(c).T),
+            readonly(np.array(d).ravel()), readonly(weights))
+
+
+@lru_cache(maxsize=16)
+def _to_bernstein(degree: int) -> np.ndarray:
+    """``P[p, j]``: the Bernstein coefficient ``p`` of Lagrange basis ``j`` on the local points."""
+    u = _coefficients(degree)[0][:, None]
+    p = np.arange(degree + 1)[None, :]
+    return readonly(np.linalg.inv(comb(degree, p) * u**p * (1.0 - u) ** (degree - p)))

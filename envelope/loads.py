@@ -52,10 +52,6 @@ _BUILD_SCALARS = ("envelope_weight", "tape_strength", "min_tape_safety_factor",
                   "s_at_min_tape_safety_factor", "film_strength", "max_film_stress",
                   "s_at_max_film_stress", "min_film_margin")
 
-#: Dense samples of the arc used to locate the largest tendon load before refining.
-_SEARCH_POINTS = 2001
-
-
 @dataclass(frozen=True)
 class LoadTable:
     """Loads on one shape of a sized balloon, by station and in summary, SI units.
@@ -271,12 +267,12 @@ def _max_on_polynomial(shape: Shape, s_table: np.ndarray, q_table: np.ndarray) -
         float, float]:
     """Largest Q along the meridian and its arc length (nondimensional).
 
-    The best of the table's stations, a dense grid and the refined maximum on
-    the solution polynomial (:meth:`Shape.row_maximum`).
+    The better of the table's stations and the maximum on the solution
+    polynomial (:meth:`Shape.row_maximum`).
     """
-    t_grid, q_grid, t_best, q_best = shape.row_maximum(1, _SEARCH_POINTS)
-    cand_s = [float(s_table[np.argmax(q_table)]), t_grid * shape.length, t_best * shape.length]
-    cand_q = [float(np.max(q_table)), q_grid, q_best]
+    t_best, q_best = shape.row_maximum(1)
+    cand_s = [float(s_table[np.argmax(q_table)]), t_best * shape.length]
+    cand_q = [float(np.max(q_table)), q_best]
     k = int(np.argmax(cand_q))
     return cand_q[k], cand_s[k]
 

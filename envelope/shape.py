@@ -8,9 +8,9 @@ from functools import cached_property
 from typing import TYPE_CHECKING, Any, Self
 
 import numpy as np
-from scipy.optimize import minimize_scalar
+from scipy.interpolate import BPoly, PPoly
 
-from .collocation import CollocationMesh
+from .collocation import CollocationMesh, evaluate
 from .errors import InputError
 from .model import lam_from_sigma
 from .profile import Meridian, readonly
@@ -236,36 +236,42 @@ class Shape:
         """``tau*V - (1 + Lam*A_w)``; zero for an exact solution."""
         return self.tau * self.volume - (1.0 + self.lam * self.weighted_area)
 
-    def row_maximum(self, row: int, points: int) -> tuple[float, float, float, float]:
-        """Largest value of state ``row`` on the solution polynomials.
+    @cached_property
+    def polynomials(self) -> BPoly:
+        """theta, Q, r, z and r_d as one piecewise polynomial in ``t = s/l`` (5 values)."""
+        return self.mesh.polynomials(self._columns)
 
-        A grid of ``points`` evenly spaced stations brackets the maximum; a
-        bounded scalar search refines it on the polynomial.
+    @cached_property
+    def _columns(self) -> np.ndarray:
+        return np.vstack((self.states, self.design_radius[None, :]))
+
+    def row_maximum(self, row: int) -> tuple[float, float]:
+        """Largest value of state ``row`` on the solution polynomials, and where.
+
+        The candidates are the roots of the polynomials' derivative (and the
+        breaks where it changes sign) and the two poles.
 
         Parameters
         ----------
         row : int
             0 theta, 1 Q, 2 r, 3 z.
-        points : int
-            Grid stations, base to apex.
 
         Returns
         -------
-        (t_grid, value_grid, t_best, value_best) : tuple of float
-            The best grid station and the refined maximum, in ``t = s/l``.
+        (t, value) : tuple of float
+            In ``t = s/l``.
         """
-        values = self.states[row:row + 1]
-        t = np.linspace(0.0, 1.0, points)
-        v = self.mesh.evaluate(values, t)[0]
+        one = BPoly(self.polynomials.c[:, :, row], self.polynomials.x)
+        slope = PPoly.from_bernstein_basis(one.derivative())
+        t = np.concatenate(([0.0, 1.0], slope.roots(extrapolate=False)))
+        t = t[np.isfinite(t)]
+        v = evaluate(self.polynomials, self._columns, t)[row]
         i = int(np.argmax(v))
-        lo, hi = t[max(i - 1, 0)], t[min(i + 1, t.size - 1)]
-        best = minimize_scalar(lambda u: -self.mesh.evaluate(values, np.array([u]))[0, 0],
-                               bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
-        return float(t[i]), float(v[i]), float(best.x), float(-best.fun)
+        return float(t[i]), float(v[i])
 
     @cached_property
     def _r_max(self) -> tuple[float, float, float]:
-        tm = self.row_maximum(2, 801)[2]
+        tm = self.row_maximum(2)[0]
         r_m, z_m = self.mesh.evaluate(self.states[2:4], np.array([tm]))[:, 0]
         return tm * self.length, float(r_m), float(z_m)
 
@@ -321,8 +327,7 @@ class Shape:
             t = np.asarray(s, dtype=float) / self.length
             if t.ndim != 1 or np.any(t < -1e-12) or np.any(t > 1 + 1e-12):
                 raise InputError(f"arc lengths must lie in [0, {self.length:g}]")
-        values = np.vstack((self.states, self.design_radius[None, :]))
-        v = self.mesh.evaluate(values, t)
+        v = evaluate(self.polynomials, self._columns, t)
         # The poles lie on the axis by the boundary conditions; make it exact.
         v[2, t <= 0.0] = 0.0
         v[2, t >= 1.0] = 0.0

@@ -142,3 +142,85 @@ def test_two_sided_grading() -> None:
     assert np.all(np.diff(h[:10]) > 0) and np.all(np.diff(h[9:]) < 0)
     u = CollocationMesh.two_sided(8, 4, base_ratio=1.0, apex_ratio=1.0)
     np.testing.assert_allclose(u.breaks, np.linspace(0.0, 1.0, 9), atol=1e-15)
+
+
+def _hand_built(degree: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Local points, derivative and end matrices from the Lagrange basis, built by hand."""
+    x, _ = np.polynomial.legendre.leggauss(degree)
+    local = np.concatenate(([0.0], (x + 1.0) / 2.0))
+    d1 = degree + 1
+    deriv, end = np.empty((d1, d1)), np.empty(d1)
+    for j in range(d1):
+        basis = np.poly1d([1.0])
+        for k in range(d1):
+            if k != j:
+                basis *= np.poly1d([1.0, -local[k]]) / (local[j] - local[k])
+        end[j] = basis(1.0)
+        deriv[j] = np.polyder(basis)(local)
+    return local, deriv, end
+
+
+@pytest.mark.parametrize("degree", [1, 2, 3, 4])
+def test_casadi_coefficients_agree_with_the_hand_built_lagrange_matrices(degree: int) -> None:
+    """Up to the degree in use (4): CasADi's points and matrices are the hand-built ones."""
+    m = CollocationMesh(np.array([0.0, 1.0]), degree)
+    local, deriv, end = _hand_built(degree)
+    np.testing.assert_allclose(m.local, local, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(m.deriv, deriv, rtol=0, atol=4e-14)
+    np.testing.assert_allclose(m.end, end, rtol=0, atol=4e-14)
+
+
+@pytest.mark.parametrize("degree", DEGREES)
+def test_casadi_matrices_differentiate_polynomials_of_degree_d(degree: int) -> None:
+    """Beyond degree 4 the hand-built matrices lose digits (7e-10 at d = 9); CasADi's do not."""
+    m = CollocationMesh(np.array([0.0, 1.0]), degree)
+    for _ in range(10):
+        p = np.polynomial.Polynomial(RNG.normal(size=degree + 1))
+        vals = p(m.local)
+        np.testing.assert_allclose(vals @ m.deriv, p.deriv()(m.local), rtol=0, atol=3e-13)
+        assert float(vals @ m.end) == pytest.approx(p(1.0), abs=5e-14)
+
+
+def _lagrange(m: CollocationMesh, values: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The collocation polynomials evaluated by the Lagrange formula, term by term."""
+    k = np.clip(np.searchsorted(m.breaks, t, side="right") - 1, 0, m.intervals - 1)
+    u = (t - m.breaks[k]) / m.widths[k]
+    d1 = m.degree + 1
+    basis = np.ones((t.size, d1))
+    for j in range(d1):
+        for i in range(d1):
+            if i != j:
+                basis[:, j] *= (u - m.local[i]) / (m.local[j] - m.local[i])
+    cols = k[:, None] * d1 + np.arange(d1)[None, :]
+    return np.einsum("mnj,nj->mn", values[:, cols], basis)
+
+
+def test_piecewise_polynomial_matches_the_lagrange_formula_on_a_solved_shape() -> None:
+    from envelope.ascent import solve_ascent
+    from envelope.design import solve_design
+
+    d = solve_design(1.5)
+    for shape in (d, solve_ascent(d, 30.0)):
+        m = shape.mesh
+        t = np.sort(RNG.uniform(0.0, 1.0, 3000))
+        want = _lagrange(m, shape.states, t)
+        got = m.evaluate(shape.states, t)
+        scale = np.max(np.abs(shape.states), axis=1, keepdims=True)
+        assert np.max(np.abs(got - want) / scale) < 2e-14
+
+
+def test_r_max_is_the_top_of_the_radius_polynomial() -> None:
+    from envelope.design import solve_design
+
+    d = solve_design(0.8)
+    t_max = d.s_at_r_max / d.length
+    m = d.mesh
+    # Nothing on a dense grid of the same polynomials lies higher.
+    t = np.linspace(0.0, 1.0, 200_001)
+    assert np.max(_lagrange(m, d.states[2:3], t)) <= d.r_max + 1e-15
+    # The slope of the r polynomial vanishes there (dr/dt is of order l ~ 2.4)...
+    h = 1e-6
+    left, right = _lagrange(m, d.states[2:3], np.array([t_max - h, t_max + h]))[0]
+    assert abs(right - left) / (2 * h) < 1e-8
+    # ... and the film is vertical, theta = 0, to the discretisation between nodes.
+    assert abs(float(m.evaluate(d.states[0:1], np.array([t_max]))[0, 0])) < 1e-6
