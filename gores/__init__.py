@@ -1,5 +1,7 @@
-"""Flat gore cutting patterns (SPEC section 4)."""
+"""Flat gore cutting patterns and cap pieces from the design meridian."""
 
-from gores.pattern import WIDTH_MODES, GorePattern, cut_gores
+from gores.count import MAX_GORES, WIDTH_MODES
+from gores.pattern import cut_gores
+from gores.result import GorePattern
 
-__all__ = ["WIDTH_MODES", "GorePattern", "cut_gores"]
+__all__ = ["MAX_GORES", "WIDTH_MODES", "GorePattern", "cut_gores"]

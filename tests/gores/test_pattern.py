@@ -140,11 +140,12 @@ def test_trims_length_and_station_widths(name, n, mode, a, rb, ra):
     r = shape.r(p.outline_x + p.s_base)
     perimeter = 2 * np.pi * r if mode == "arc" else 2 * n * r * np.sin(np.pi / n)
     np.testing.assert_allclose(n * 2 * p.outline_half_width, perimeter, rtol=1e-9, atol=1e-11)
-    # stations: both trims, then multiples of the spacing from the base pole
+    # stations measured from the base end of the finished gore: 0, 0.5, 1.0, ..., the end
     assert p.station_s[0] == p.s_base and p.station_s[-1] == p.s_apex
-    inner = p.station_s[1:-1]
-    np.testing.assert_allclose(inner / 0.5, np.round(inner / 0.5), atol=1e-12)
-    np.testing.assert_allclose(np.diff(inner), 0.5, atol=1e-12)
+    expected = 0.5 * np.arange(math.floor((sa - sb) / 0.5 - 2e-4) + 1)
+    np.testing.assert_allclose(p.station_x[:-1], expected, rtol=0, atol=1e-13 * p.length)
+    assert p.station_x[-1] == pytest.approx(sa - sb, abs=1e-10)
+    assert 1e-4 <= p.station_x[-1] - p.station_x[-2] <= 0.5
     np.testing.assert_array_equal(p.station_x, p.station_s - p.s_base)
     k = math.pi / n if mode == "arc" else math.sin(math.pi / n)
     assert p.max_finished_width == pytest.approx(2 * k * shape.r_max, rel=1e-10)
