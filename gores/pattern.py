@@ -62,7 +62,7 @@ def _check_end_allowance(name: str, value: object) -> float:
 
 
 def stations(s_lo: float, s_hi: float, spacing: float) -> np.ndarray:
-    """Station marks ``s_lo + k*spacing`` and ``s_hi``; a mark within 0.1 mm of the end is dropped."""
+    """Station marks ``s_lo + k*spacing`` and ``s_hi`` (a mark within 0.1 mm of it dropped)."""
     length = s_hi - s_lo
     count = math.floor(length / spacing) + 1
     if count > MAX_STATIONS:
