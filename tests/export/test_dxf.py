@@ -1,23 +1,35 @@
-"""DXF gore drawings: audit, units, layers, true size in mm, determinism, bad input."""
+"""DXF gore drawings: audit, units, layers, true size in mm, texts placed, extents, determinism."""
 
 from __future__ import annotations
+
+import io
+import os
+import re
+import subprocess
+import sys
 
 import ezdxf
 import numpy as np
 import pytest
-from ezdxf import bbox
 
 from envelope.errors import InputError
-from export.dxf import station_label, write_dxf
-from gores.pattern import cut_gores
+from export.drawing import DrawingInfo
+from export.dxf import dxf_text, write_dxf
+from gores import cut_gores
+from tests.export.shop_checks import check_dxf
 from tests.gores.test_pattern import LOPSIDED, SPHERE
 
 PATTERNS = {
     "sphere": dict(meridian=SPHERE.meridian, count=12, seam_allowance=0.05,
-                   base_fitting_radius=0.3, apex_fitting_radius=0.6),
+                   base_fitting_radius=0.3, apex_fitting_radius=0.6, areal_density=0.02,
+                   apex_end_allowance=0.2, base_end_allowance=0.1),
     "sphere-poles": dict(meridian=SPHERE.meridian, count=3, seam_allowance=0.2, width="chord"),
     "lopsided": dict(meridian=LOPSIDED.meridian, count=40, seam_allowance=0.004,
                      apex_fitting_radius=0.02, station_spacing=0.25),
+    "narrow": dict(meridian=LOPSIDED.meridian, count=1000, seam_allowance=0.0,
+                   station_spacing=0.5),
+    "wide": dict(meridian=SPHERE.meridian, count=3, seam_allowance=0.5, station_spacing=5.0,
+                 base_fitting_radius=0.5, apex_fitting_radius=1.0),
 }
 
 
@@ -27,67 +39,99 @@ def make(name: str):
 
 
 @pytest.mark.parametrize("name", sorted(PATTERNS))
-def test_dxf_audits_clean_and_has_true_size_in_mm(tmp_path, name):
+def test_dxf_is_a_shop_drawing_in_mm(tmp_path, name):
     p = make(name)
-    path = write_dxf(p, tmp_path / "gore.dxf", gore_index=2)
+    path = write_dxf(p, tmp_path / "gore.dxf", DrawingInfo("test mission", "B", 920.0, 2))
+    places = check_dxf(path, p)
     doc = ezdxf.readfile(path)
-    auditor = doc.audit()
-    assert not auditor.has_errors
     assert doc.header["$INSUNITS"] == 4
     assert doc.header["$MEASUREMENT"] == 1
     assert {"CUT", "SEAL", "STATIONS", "TEXT"} <= {layer.dxf.name for layer in doc.layers}
     msp = doc.modelspace()
-    cut = msp.query("LWPOLYLINE[layer=='CUT']")
-    assert len(cut) == 1 and cut[0].closed
-    ext = bbox.extents(cut)
-    assert ext.extmin.x == pytest.approx(0.0, abs=1e-9)
-    assert ext.extmax.x == pytest.approx(p.length * 1000.0, rel=1e-12)
-    assert ext.extmax.y == pytest.approx(p.cut_width * 500.0, rel=1e-12)
-    assert ext.extmin.y == pytest.approx(-p.cut_width * 500.0, rel=1e-12)
-    pts = np.array([v[:2] for v in cut[0].get_points("xy")])
-    np.testing.assert_allclose(pts, p.cut_outline * 1000.0, rtol=0, atol=1e-9)
     seal = msp.query("LWPOLYLINE[layer=='SEAL']")
     assert len(seal) == 2 and not any(e.closed for e in seal)
     ys = sorted(float(np.max(np.abs([v[1] for v in e.get_points("xy")]))) for e in seal)
     assert ys == pytest.approx([p.max_finished_width * 500.0] * 2, rel=1e-12)
-    ticks = msp.query("LINE[layer=='STATIONS']")
-    assert len(ticks) == int(np.count_nonzero(p.station_half_width > 0))
-    xs = sorted(line.dxf.start.x for line in ticks)
-    np.testing.assert_allclose(xs, 1000.0 * p.station_x[p.station_half_width > 0], atol=1e-9)
-    texts = [t.dxf.text for t in msp.query("TEXT[layer=='TEXT']")]
-    assert f"GORE 2 OF {p.count}" in texts
-    assert any(t.startswith(f"LENGTH {p.length:.3f} m") for t in texts)
-    assert {station_label(float(s)) for s in p.station_s} <= set(texts)
+    wide = 2 * p.station_half_width >= 1e-4
+    xs = sorted(line.dxf.start.x for line in msp.query("LINE[layer=='STATIONS']"))
+    np.testing.assert_allclose(xs, 1000.0 * p.station_x[wide], atol=1e-9)
+    # the title block is outside the gore and carries the mission, revision and count
+    title = places["outside"]
+    assert "test mission - GORE 2 OF " + f"{p.count} - REVISION B" in title
+    assert any(t.startswith(f"FINISHED LENGTH {p.length:.3f} m") for t in title)
+    assert any(t.startswith("SEAM ALLOWANCE") for t in title)
+    assert any(t.startswith(f"STATIONS EVERY {p.station_spacing:.3f} m") for t in title)
+    # station labels inside read the distance from the base end: 0.000 first
+    inside = places["inside"]
+    labels = [float(t) for t in inside if t.replace(".", "").isdigit()]
+    assert labels and set(labels) <= {round(float(x), 3) for x in p.station_x}
     assert len(msp) == len(msp.query("*[layer=='CUT' | layer=='SEAL' | layer=='STATIONS' "
                                      "| layer=='TEXT']"))
 
 
-def test_dxf_default_label_asks_for_n_identical_gores(tmp_path):
+def test_station_labels_fit_the_wide_middle_and_leave_out_the_narrow_ends():
     p = make("sphere")
-    doc = ezdxf.readfile(write_dxf(p, tmp_path / "g.dxf"))
-    assert not doc.audit().has_errors
-    texts = [t.dxf.text for t in doc.modelspace().query("TEXT")]
-    assert f"GORE PATTERN - CUT {p.count} IDENTICAL GORES" in texts
+    path_text = dxf_text(p)
+    doc = ezdxf.read(io.StringIO(path_text))
+    labels = {t.dxf.text for t in doc.modelspace().query("TEXT")}
+    every = [f"{x:.3f}" for x in p.station_x]
+    assert "0.000" in labels and f"{p.length:.3f}" in labels and "15.000" in labels
+    assert set(every) <= labels  # 1 m spacing on a 5 m wide gore: all fit
+    narrow = make("narrow")  # 1000 gores: about 10 mm wide at most, pointed ends
+    doc = ezdxf.read(io.StringIO(dxf_text(narrow)))
+    texts = {t.dxf.text for t in doc.modelspace().query("TEXT")}
+    marks = [f"{x:.3f}" for x in narrow.station_x]
+    assert marks[0] not in texts and marks[-1] not in texts  # no room at the ends: left out
+    assert "6.500" in texts  # the widest part has room for 2.5 mm text
 
 
-def test_two_writes_give_identical_bytes(tmp_path):
+def test_two_writes_give_identical_bytes_with_no_ezdxf_testing_switch(tmp_path):
     p = make("lopsided")
     a = write_dxf(p, tmp_path / "a.dxf").read_bytes()
     b = write_dxf(p, tmp_path / "b.dxf").read_bytes()
     assert a == b
-    assert b"2451545.0" in a  # fixed $TDCREATE/$TDUPDATE (2000-01-01), not today
     assert ezdxf.options.write_fixed_meta_data_for_testing is False
+    # the file's own header values (ezdxf's reader stamps a new $TDCREATE on load)
+    text = a.decode("utf-8")
+    for var in ("$TDCREATE", "$TDUPDATE"):
+        assert re.search(rf"\n{re.escape(var)}\n 40\n2451545\.0\n", text)  # 2000-01-01 12:00
+    guid = re.search(r"\n\$VERSIONGUID\n  2\n(\{[0-9A-F-]{36}\})\n", text).group(1)
+    assert guid != "{00000000-0000-0000-0000-000000000000}"
 
 
-@pytest.mark.parametrize(("kw", "word"), [
-    (dict(gore_index=0), "gore_index"),
-    (dict(gore_index=13), "gore_index"),
-    (dict(text_height=-1.0), "text_height"),
-    (dict(text_height=float("nan")), "text_height"),
+_WRITE = """
+import sys
+from gores import cut_gores
+from export.dxf import dxf_text
+from tests.gores.test_pattern import LOPSIDED
+p = cut_gores(LOPSIDED.meridian, count=40, seam_allowance=0.004, station_spacing=0.25)
+sys.stdout.write(dxf_text(p))
+"""
+
+
+def test_dxf_does_not_depend_on_the_hash_seed_or_the_clock():
+    # Seeds 0 and 4 order ezdxf's set of entity types differently (the CLASSES
+    # section followed it before it was sorted); the processes also run at
+    # different times, so any clock value in the file would differ.
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    outs = []
+    for seed in ("0", "4"):
+        env = {**os.environ, "PYTHONHASHSEED": seed}
+        proc = subprocess.run([sys.executable, "-c", _WRITE], capture_output=True, text=True,
+                              env=env, cwd=root, timeout=300)
+        assert proc.returncode == 0, proc.stderr
+        outs.append(proc.stdout)
+    assert outs[0] == outs[1] and len(outs[0]) > 10000
+
+
+@pytest.mark.parametrize(("info", "word"), [
+    (DrawingInfo(gore_index=0), "gore_index"),
+    (DrawingInfo(gore_index=13), "gore_index"),
+    ("rev 2", "DrawingInfo"),
 ])
-def test_bad_options_raise_and_write_nothing(tmp_path, kw, word):
+def test_bad_options_raise_and_write_nothing(tmp_path, info, word):
     with pytest.raises(InputError, match=word):
-        write_dxf(make("sphere"), tmp_path / "bad.dxf", **kw)
+        write_dxf(make("sphere"), tmp_path / "bad.dxf", info)
     assert list(tmp_path.iterdir()) == []
 
 

@@ -1,0 +1,131 @@
+"""Checks of shop drawings by independent readers: ezdxf + shapely for DXF, chromium for SVG.
+
+A plain module imported by the drawing tests. Nothing here uses the layout
+code under test: text extents come from ezdxf's ``bbox`` (its own font
+measure) and from chromium's ``getBBox`` (the browser's text layout).
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import re
+import shutil
+import subprocess
+import tempfile
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import ezdxf
+import numpy as np
+import pytest
+from ezdxf import bbox
+from shapely.geometry import Polygon, box
+
+from gores import GorePattern
+
+NS = {"svg": "http://www.w3.org/2000/svg"}
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def segment_lengths(points: np.ndarray, closed: bool) -> np.ndarray:
+    d = np.diff(np.vstack([points, points[:1]]) if closed else points, axis=0)
+    return np.hypot(d[:, 0], d[:, 1])
+
+
+def check_dxf(path: Path, p: GorePattern) -> dict[str, list[str]]:
+    """Audit, extents, segments and text placement of a DXF drawing; its texts by place."""
+    doc = ezdxf.readfile(path)
+    assert not doc.audit().has_errors
+    msp = doc.modelspace()
+    cut = msp.query("LWPOLYLINE[layer=='CUT']")
+    assert len(cut) == 1 and cut[0].closed
+    pts = np.array([v[:2] for v in cut[0].get_points("xy")])
+    np.testing.assert_allclose(pts, p.cut_outline * 1000.0, rtol=0, atol=1e-9)
+    assert segment_lengths(pts, closed=True).min() >= 0.1
+    for e in msp.query("LWPOLYLINE[layer=='SEAL']"):
+        seal = np.array([v[:2] for v in e.get_points("xy")])
+        assert segment_lengths(seal, closed=False).min() >= 0.1
+    for line in msp.query("LINE"):
+        assert (line.dxf.end - line.dxf.start).magnitude >= 0.1
+    # extents set (not ezdxf's +-1e20 defaults) and holding everything drawn
+    lo, hi = doc.header["$EXTMIN"], doc.header["$EXTMAX"]
+    assert max(abs(v) for v in (*lo, *hi)) < 1e9
+    everything = bbox.extents(msp)
+    tol = 1e-6
+    assert lo[0] <= everything.extmin.x + tol and lo[1] <= everything.extmin.y + tol
+    assert hi[0] >= everything.extmax.x - tol and hi[1] >= everything.extmax.y - tol
+    assert lo[0] <= pts[:, 0].min() and hi[0] >= pts[:, 0].max()
+    assert lo[1] <= pts[:, 1].min() and hi[1] >= pts[:, 1].max()
+    outline = Polygon(pts)
+    assert outline.is_valid
+    places: dict[str, list[str]] = {"inside": [], "outside": []}
+    for t in msp.query("TEXT"):
+        e = bbox.extents([t])
+        b = box(e.extmin.x, e.extmin.y, e.extmax.x, e.extmax.y)
+        if outline.contains(b):
+            places["inside"].append(t.dxf.text)
+        else:
+            assert outline.disjoint(b), f"text {t.dxf.text!r} crosses the cut line"
+            places["outside"].append(t.dxf.text)
+    texts = places["inside"] + places["outside"]
+    assert "APEX" in places["outside"] and "BASE" in places["outside"]
+    assert any(f"OF {p.count}" in t for t in texts)
+    return places
+
+
+_SCRIPT = """
+<script>
+window.onload = () => {
+  const svg = document.querySelector('svg');
+  const vb = svg.viewBox.baseVal;
+  const out = [...svg.querySelectorAll('text')].map(t => {
+    const b = t.getBBox();
+    return [t.textContent, b.x, b.y, b.width, b.height];
+  });
+  document.getElementById('out').textContent = JSON.stringify(
+    {viewBox: [vb.x, vb.y, vb.width, vb.height], texts: out});
+};
+</script>
+"""
+
+
+def chromium_text_boxes(svg_text: str) -> dict:
+    """The viewBox and each text's bounding box, as headless chromium lays them out."""
+    if CHROMIUM is None:
+        pytest.skip("chromium is not installed")
+    body = svg_text.split("?>", 1)[1]
+    page = f"<!DOCTYPE html><html><body>{body}<pre id='out'></pre>{_SCRIPT}</body></html>"
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "page.html"
+        f.write_text(page)
+        proc = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
+                               f"--user-data-dir={tmp}/profile", "--dump-dom", f.as_uri()],
+                              capture_output=True, text=True, timeout=120)
+    m = re.search(r"<pre id=\"out\">(.*?)</pre>", proc.stdout, re.S)
+    assert m, proc.stderr[-2000:]
+    return json.loads(html.unescape(m.group(1)))
+
+
+def check_svg(text: str) -> None:
+    """Hairline strokes, texts inside the viewBox (chromium), true-scale mm size."""
+    root = ET.fromstring(text)
+    vb = [float(v) for v in root.get("viewBox").split()]
+    assert root.get("width") == f"{vb[2]:.3f}mm" and root.get("height") == f"{vb[3]:.3f}mm"
+    widths = [float(e.get("stroke-width")) for e in root.iter() if e.get("stroke-width")]
+    assert widths and max(widths) <= 0.25
+    laid = chromium_text_boxes(text)
+    assert laid["viewBox"] == pytest.approx(vb, abs=1e-3)
+    x0, y0, w, h = vb
+    assert len(laid["texts"]) == len(root.findall(".//svg:text", NS)) > 0
+    for name, bx, by, bw, bh in laid["texts"]:
+        assert bw > 0 and bh > 0, name
+        assert x0 <= bx and bx + bw <= x0 + w, name
+        assert y0 <= by and by + bh <= y0 + h, name
+    cut = root.find(".//svg:g[@id='CUT']/svg:polygon", NS).get("points").split()
+    outline = Polygon([[float(v) for v in pair.split(",")] for pair in cut])
+    for name, bx, by, bw, bh in laid["texts"]:
+        b = box(bx, by, bx + bw, by + bh)
+        assert outline.contains(b) or outline.disjoint(b), f"text {name!r} crosses the cut line"
+    names = [t[0] for t in laid["texts"]]
+    assert "APEX" in names and "BASE" in names
