@@ -11,8 +11,12 @@ Units and axes
   glTF also requires): the mesh is rotated by -90 degrees about X before
   export, ``(x, y, z) -> (x, z, -y)``. :data:`Z_UP_TO_Y_UP` is that
   transform; apply its inverse to a reloaded GLB to get Z up back.
-* The binary STL header is 80 zero bytes; all four writers are deterministic
-  (same mesh, same bytes).
+* The GLB carries vertex normals (``NORMAL``) and one PBR material, the
+  film (:data:`FILM_MATERIAL`), so viewers shade it smoothly without
+  recomputing normals.
+* The binary STL header (80 bytes, ASCII) states the units, the up axis and
+  the mission: ``balloon-envelope STL, units m, Z up, mission <name>``.
+  All four writers are deterministic (same mesh, same bytes).
 * PLY also writes any ``face_attributes`` (e.g. the faceted mesh's ``gore``).
 """
 
@@ -32,11 +36,13 @@ from .atomic import write_bytes
 __all__ = [
     "FORMATS",
     "Z_UP_TO_Y_UP",
+    "FILM_MATERIAL",
     "glb_bytes",
     "mesh_bytes",
     "obj_bytes",
     "ply_bytes",
     "stl_bytes",
+    "stl_header",
     "write_mesh",
 ]
 
@@ -50,6 +56,11 @@ Z_UP_TO_Y_UP = np.array(
 )
 """4x4 homogeneous rotation taking Z-up coordinates to glTF's Y-up ones."""
 
+#: The envelope film: a slightly bluish white, non-metallic, satin polyethylene.
+FILM_MATERIAL = trimesh.visual.material.PBRMaterial(
+    name="envelope_film", baseColorFactor=[235, 235, 245, 255], metallicFactor=0.0,
+    roughnessFactor=0.6)
+
 
 def _check(mesh: object) -> trimesh.Trimesh:
     if not isinstance(mesh, trimesh.Trimesh):
@@ -57,9 +68,18 @@ def _check(mesh: object) -> trimesh.Trimesh:
     return mesh
 
 
-def stl_bytes(mesh: trimesh.Trimesh) -> bytes:
-    """Binary STL of ``mesh``, in metres, Z up (STL itself has no units)."""
-    return bytes(stl.export_stl(_check(mesh)))
+def stl_header(mission: str = "") -> bytes:
+    """The 80-byte STL header: units, up axis and mission name (ASCII, space padded).
+
+    It never starts with ``solid`` (readers would take the file for ASCII STL).
+    """
+    text = "balloon-envelope STL, units m, Z up" + (f", mission {mission}" if mission else "")
+    return text.encode("ascii", "replace")[:80].ljust(80, b" ")
+
+
+def stl_bytes(mesh: trimesh.Trimesh, mission: str = "") -> bytes:
+    """Binary STL of ``mesh``, in metres, Z up; the header says so (see :func:`stl_header`)."""
+    return stl_header(mission) + bytes(stl.export_stl(_check(mesh)))[80:]
 
 
 def obj_bytes(mesh: trimesh.Trimesh) -> bytes:
@@ -74,10 +94,12 @@ def ply_bytes(mesh: trimesh.Trimesh) -> bytes:
 
 
 def glb_bytes(mesh: trimesh.Trimesh) -> bytes:
-    """Binary glTF 2.0 of ``mesh``, in metres, rotated to Y up per the glTF specification."""
+    """Binary glTF 2.0 of ``mesh`` with normals and the film material, in metres, rotated to
+    Y up per the glTF specification."""
     y_up = _check(mesh).copy()
     y_up.apply_transform(Z_UP_TO_Y_UP)
-    return bytes(gltf.export_glb(trimesh.Scene(y_up)))
+    y_up.visual = trimesh.visual.TextureVisuals(material=FILM_MATERIAL)
+    return bytes(gltf.export_glb(trimesh.Scene(y_up), include_normals=True))
 
 
 FORMATS = {".stl": stl_bytes, ".obj": obj_bytes, ".ply": ply_bytes, ".glb": glb_bytes}

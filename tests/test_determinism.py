@@ -4,13 +4,8 @@ Two in-process runs write into folders with different names (so no product may
 depend on where it is written) and a third run is a separate ``balloon design``
 process with another hash seed (so no product may depend on set or dict
 ordering of str keys, or on state left behind in the first process).
-Every file type is compared, binary meshes and figures included.
-
-Known exception (a bug, see test_dxf_does_not_depend_on_set_order): the DXF
-CLASSES section is written in the iteration order of a set of str (ezdxf's
-``EntityDB.dxf_types_in_use``), so gore.dxf changes with PYTHONHASHSEED
-(seeds 0 and 4 give different files); the cross-process comparison leaves the
-DXF out, and the set-order test pins the bug down in-process.
+Every file type is compared, binary meshes and figures included (the DXF's
+independence of the hash seed is also tested on its own, in test_dxf.py).
 """
 
 from __future__ import annotations
@@ -21,9 +16,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from ezdxf.entitydb import EntityDB
 
-from export.dxf import dxf_text
 from export.job import run_job
 from export.mission import load_mission
 from tests.helpers import light_mission_file, snapshot
@@ -88,14 +81,3 @@ def test_separate_process_with_another_hash_seed(runs, tmp_path):
     assert sorted(three) == sorted(one)
     assert not _differences(one, three, sorted(one))
 
-
-def test_dxf_does_not_depend_on_set_order(runs, monkeypatch):
-    result, one, _ = runs
-    real = EntityDB.dxf_types_in_use
-    texts = []
-    for reverse in (False, True):
-        monkeypatch.setattr(EntityDB, "dxf_types_in_use",
-                            lambda self, r=reverse: sorted(real(self), reverse=r))
-        texts.append(dxf_text(result.gores))
-    assert len(texts[0]) == len(one["gore.dxf"].decode("utf-8"))
-    assert texts[0] == texts[1]

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import json
+import struct
+
 import numpy as np
 import pytest
 import trimesh
@@ -74,3 +77,41 @@ def test_unknown_suffix_writes_nothing(tmp_path, mesh):
 def test_suffix_case_is_ignored(tmp_path, mesh):
     path = write_mesh(mesh, tmp_path / "B.STL")
     assert path.read_bytes() == stl_bytes(mesh)
+
+
+def _glb_json(data: bytes) -> dict:
+    """The JSON chunk of a GLB, read by the container layout of the glTF 2.0 specification."""
+    magic, version, total = struct.unpack_from("<4sII", data, 0)
+    assert magic == b"glTF" and version == 2 and total == len(data)
+    length, kind = struct.unpack_from("<I4s", data, 12)
+    assert kind == b"JSON"
+    return json.loads(data[20:20 + length])
+
+
+def test_glb_primitives_carry_normals_and_a_material(tmp_path, mesh):
+    data = write_mesh(mesh, tmp_path / "b.glb").read_bytes()
+    doc = _glb_json(data)
+    prims = [p for m in doc["meshes"] for p in m["primitives"]]
+    assert prims
+    for p in prims:
+        assert "NORMAL" in p["attributes"] and "POSITION" in p["attributes"]
+        mat = doc["materials"][p["material"]]
+        assert mat["name"] == "envelope_film"
+        assert mat["pbrMetallicRoughness"]["metallicFactor"] == 0.0
+    # the normals point outward: read back, they agree with the faces' own winding
+    back = trimesh.load(trimesh.util.wrap_as_stream(data), file_type="glb", force="mesh",
+                        process=False)
+    normals = doc["accessors"][prims[0]["attributes"]["NORMAL"]]
+    assert normals["count"] == len(back.vertices) and normals["type"] == "VEC3"
+    centre = back.vertices.mean(axis=0)
+    outward = np.einsum("ij,ij->i", back.vertex_normals, back.vertices - centre)
+    assert np.mean(outward > 0) > 0.99
+
+
+def test_stl_header_states_units_and_mission(mesh):
+    data = stl_bytes(mesh, mission="heavy-lift")
+    head = data[:80].decode("ascii")
+    assert head.startswith("balloon-envelope STL, units m, Z up, mission heavy-lift")
+    assert not head.startswith("solid")
+    long = stl_bytes(mesh, mission="x" * 200 + "\u00e9")
+    assert len(long) == len(data) and long[80:] == data[80:]
