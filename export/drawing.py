@@ -127,10 +127,16 @@ def station_text(x_m: float) -> str:
     return f"{x_m:.3f}"
 
 
+def lower_end(p: GorePattern) -> str:
+    """Name of the piece's lower end: ``BASE`` for a gore, ``CAP EDGE`` for a cap piece."""
+    return "BASE" if p.name == "GORE" else "CAP EDGE"
+
+
 def title_lines(p: GorePattern, info: DrawingInfo) -> list[str]:
     """The title block, one string per line."""
     n, i = p.count, info.gore_index or 1
     what = "GORE" if p.name == "GORE" else f"{p.name} PIECE"
+    lower = lower_end(p)
     lines = [f"{info.mission or 'BALLOON'} - {what} {i} OF {n} - REVISION {info.revision}",
              f"CUT {n} IDENTICAL PIECES FROM THIS DRAWING"]
     lines += [
@@ -140,9 +146,15 @@ def title_lines(p: GorePattern, info: DrawingInfo) -> list[str]:
         f"LARGEST WIDTH FINISHED {p.max_finished_width:.4f} m, CUT {p.cut_width:.4f} m "
         f"({p.width_mode.upper()} WIDTH)",
         f"SEAM ALLOWANCE {p.seam_allowance * MM:.1f} mm EACH LONG EDGE",
-        f"STATIONS EVERY {p.station_spacing:.3f} m FROM THE BASE END, LABELS IN m",
-        f"FITTING RADII BASE {p.base_fitting_radius:.3f} m, APEX {p.apex_fitting_radius:.3f} m",
+        f"STATIONS EVERY {p.station_spacing:.3f} m FROM THE {lower} END, LABELS IN m",
     ]
+    if p.name == "GORE":
+        lines.append(f"FITTING RADII BASE {p.base_fitting_radius:.3f} m, "
+                     f"APEX {p.apex_fitting_radius:.3f} m")
+    else:
+        lines.append(f"CAP EDGE AT s = {p.s_base:.3f} m FROM THE BASE POLE (RADIUS "
+                     f"{p.base_fitting_radius:.3f} m), APEX FITTING RADIUS "
+                     f"{p.apex_fitting_radius:.3f} m")
     if p.areal_density is None:
         lines.append("FILM NOT GIVEN")
     else:
@@ -180,13 +192,14 @@ def layout(p: GorePattern, info: DrawingInfo) -> Layout:
     xw = float(x[int(np.argmax(h))])
     span = min(xw, length - xw)
     name = "GORE" if p.name == "GORE" else p.name
-    text = f"BASE << {name} {info.gore_index or 1} OF {p.count} >> APEX"
+    text = f"{lower_end(p)} << {name} {info.gore_index or 1} OF {p.count} >> APEX"
     piece = _fit(text, xw - span, xw + span, -np.inf, band_top, 2.0 * pref, x, h, centre=True)
 
     big = float(np.clip(0.01 * length, 5.0, 25.0))
     xmin, xmax = float(cut[:, 0].min()), float(cut[:, 0].max())
     ymax = float(cut[:, 1].max())
-    base = Text("BASE", xmin - big - text_width("BASE", big), -0.375 * big, big)
+    lower = lower_end(p)
+    base = Text(lower, xmin - big - text_width(lower, big), -0.375 * big, big)
     apex = Text("APEX", xmax + big, -0.375 * big, big)
     rows = title_lines(p, info)
     top = -ymax - 2.0 * big

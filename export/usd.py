@@ -286,17 +286,21 @@ def usd_bytes(
     design: Meridian,
     n_gores: int,
     frames: Sequence[tuple[float, Meridian]] = (),
+    *,
+    usda: bool = False,
     **options: float | int | None,
-) -> tuple[bytes, bytes]:
-    """The validated stage serialised twice: USDA text and USDC crate, as bytes.
+) -> tuple[bytes | None, bytes]:
+    """The validated stage as a USDC crate, and as USDA text only when asked.
 
     The crate holds the same scene in about a quarter of the space and loads
-    faster. Parameters are those of :func:`build_stage`.
+    faster; the text form is for reading and diffing, so it is serialised
+    only with ``usda=True`` (``balloon design --usda``). Other parameters are
+    those of :func:`build_stage`.
 
     Returns
     -------
-    tuple of (bytes, bytes)
-        The USDA text (UTF-8) and the USDC crate.
+    tuple of (bytes or None, bytes)
+        The USDA text (UTF-8; None unless ``usda``) and the USDC crate.
 
     Raises
     ------
@@ -307,7 +311,7 @@ def usd_bytes(
     """
     # Keep the stage in a variable: its root layer expires with it.
     stage = _validated_stage(design, n_gores, frames, **options)
-    return _usda(stage), _usdc(stage)
+    return (_usda(stage) if usda else None), _usdc(stage)
 
 
 def _validated_stage(design: Meridian, n_gores: int, frames: Sequence[tuple[float, Meridian]],

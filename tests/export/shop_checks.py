@@ -33,7 +33,7 @@ def segment_lengths(points: np.ndarray, closed: bool) -> np.ndarray:
     return np.hypot(d[:, 0], d[:, 1])
 
 
-def check_dxf(path: Path, p: GorePattern) -> dict[str, list[str]]:
+def check_dxf(path: Path, p: GorePattern, lower: str = "BASE") -> dict[str, list[str]]:
     """Audit, extents, segments and text placement of a DXF drawing; its texts by place."""
     doc = ezdxf.readfile(path)
     assert not doc.audit().has_errors
@@ -69,7 +69,7 @@ def check_dxf(path: Path, p: GorePattern) -> dict[str, list[str]]:
             assert outline.disjoint(b), f"text {t.dxf.text!r} crosses the cut line"
             places["outside"].append(t.dxf.text)
     texts = places["inside"] + places["outside"]
-    assert "APEX" in places["outside"] and "BASE" in places["outside"]
+    assert "APEX" in places["outside"] and lower in places["outside"]
     assert any(f"OF {p.count}" in t for t in texts)
     return places
 
