@@ -27,6 +27,7 @@ from gores import GorePattern, cut_gores
 from .atomic import write_files
 from .cutting_table import cutting_table_text
 from .dxf import dxf_text
+from .html import job_report_html
 from .mesh import display_meridian, revolve
 from .meshfiles import glb_bytes, stl_bytes
 from .mission import Mission
@@ -123,14 +124,9 @@ def cut_mission_gores(mission: Mission, balloon: SizedBalloon) -> GorePattern:
                          areal_density=mission.envelope.areal_density)
     except InputError as exc:
         # Name the value as the mission file does ([gores] section).
-        text = str(exc)
-        if text.split(" ", 1)[0] in _GORE_KEYS:
-            raise InputError(f"gores.{text}") from None
+        if exc.key in type(g).model_fields:
+            raise InputError(f"gores.{exc}", key=f"gores.{exc.key}") from None
         raise
-
-
-_GORE_KEYS = ("count", "film_width", "seam_allowance", "base_fitting_radius",
-              "apex_fitting_radius", "width", "station_spacing")
 
 
 def run_job(
@@ -138,6 +134,7 @@ def run_job(
     out_dir: str | os.PathLike[str],
     *,
     progress: Callable[[int], None] | None = None,
+    html: bool = True,
 ) -> JobResult:
     """Size, solve, cut, mesh and write every product of a mission into ``out_dir``.
 
@@ -148,6 +145,8 @@ def run_job(
         Output folder (created if missing).
     progress : callable, optional
         Called with the number of ascent shapes solved so far.
+    html : bool, optional
+        Also write ``report.html`` (the report as a web page with a 3D viewer).
     """
     start = time.perf_counter()
     out = check_output(out_dir)
@@ -172,6 +171,7 @@ def run_job(
     products: dict[str, bytes] = {
         "summary.json": (json.dumps(summary, indent=2) + "\n").encode("utf-8"),
         "report.md": b"",  # filled in last: it links every other file
+        **({"report.html": b""} if html else {}),
         "loads_design.csv": load_table_csv(design_table).encode("utf-8"),
         "loads.json": load_tables_json(design_table, tables).encode("utf-8"),
         "loads.md": load_tables_markdown(design_table, tables,
@@ -193,6 +193,10 @@ def run_job(
                                                                     segments=n)
     products["report.md"] = report_markdown(summary, states, tables,
                                             list(products)).encode("utf-8")
+    if html:
+        products["report.html"] = job_report_html(
+            mission.name, products, frames, balloon, states, (design_table, *tables), gores,
+            (family, labels))
     _make_folder(out)
     files = tuple(write_files(out, products))
     return JobResult(mission, balloon, states, gores, summary, files,

@@ -15,7 +15,8 @@ MAX_GORES = 1000
 def check_width_mode(width: object) -> str:
     """Return ``width`` if it is one of :data:`WIDTH_MODES`, else raise InputError."""
     if width not in WIDTH_MODES:
-        raise InputError(f"width = {width!r} is not a width mode; allowed values {WIDTH_MODES}")
+        raise InputError(f"width = {width!r} is not a width mode; allowed values {WIDTH_MODES}",
+                         key="width")
     return str(width)
 
 
@@ -30,7 +31,8 @@ def choose_count(r_max: float, allowance: float, film_width: float, width: str) 
     if room <= 0.0:
         raise InputError(
             f"film_width = {film_width!r} m leaves no room for two seam allowances of "
-            f"{allowance!r} m; allowed range (2*seam_allowance, inf) = ({2 * allowance:g}, inf) m")
+            f"{allowance!r} m; allowed range (2*seam_allowance, inf) = ({2 * allowance:g}, inf) m",
+            key="film_width")
 
     def fits(m: int) -> bool:
         return 2.0 * (half_width_factor(m, width) * r_max + allowance) <= film_width
@@ -39,7 +41,8 @@ def choose_count(r_max: float, allowance: float, film_width: float, width: str) 
         narrowest = 2.0 * (half_width_factor(MAX_GORES, width) * r_max + allowance)
         raise InputError(
             f"film_width = {film_width!r} m is out of range: the gores would have to number "
-            f"more than {MAX_GORES}; allowed range [{narrowest:.6g}, inf) m for this balloon")
+            f"more than {MAX_GORES}; allowed range [{narrowest:.6g}, inf) m for this balloon",
+            key="film_width")
     if width == "arc":
         n = math.ceil(2.0 * math.pi * r_max / room)
     else:

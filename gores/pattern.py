@@ -57,7 +57,7 @@ def _check_end_allowance(name: str, value: object) -> float:
     v = check_real(name, value, 0.0, unit="m")
     if 0.0 < v < MIN_SEGMENT:
         raise InputError(f"{name} = {v!r} m is shorter than the 0.1 mm a cutter resolves; "
-                         f"allowed: 0 or [{MIN_SEGMENT:g}, inf) m")
+                         f"allowed: 0 or [{MIN_SEGMENT:g}, inf) m", key=name)
     return v
 
 
@@ -67,7 +67,8 @@ def stations(s_lo: float, s_hi: float, spacing: float) -> np.ndarray:
     count = math.floor(length / spacing) + 1
     if count > MAX_STATIONS:
         raise InputError(f"station_spacing = {spacing!r} m gives more than {MAX_STATIONS} "
-                         f"stations; allowed range [{length / MAX_STATIONS:g}, inf) m")
+                         f"stations; allowed range [{length / MAX_STATIONS:g}, inf) m",
+                         key="station_spacing")
     x = spacing * np.arange(count, dtype=float)
     x = x[x < length - MIN_SEGMENT * (1.0 + 1e-6)]  # margin: the gap survives rounding
     return s_lo + np.append(x, length)
@@ -79,9 +80,11 @@ def _check_offset(edge: Edge, grid: np.ndarray, length: float) -> np.ndarray:
     dense = np.union1d(grid, 0.5 * (grid[1:] + grid[:-1]))
     if np.any(edge.offset(dense)[2] <= 0.0):
         raise InputError(f"seam_allowance = {edge.a!r} m folds the offset edge over where the "
-                         f"edge curves inward; allowed range [0, {edge.fold_limit(dense):g}) m")
+                         f"edge curves inward; allowed range [0, {edge.fold_limit(dense):g}) m",
+                         key="seam_allowance")
     if x[-1] < grid[0] or x[0] > grid[-1]:
-        raise InputError(f"seam_allowance = {edge.a!r} m is too large for a gore {length:g} m long")
+        raise InputError(f"seam_allowance = {edge.a!r} m is too large for a gore {length:g} m long",
+                         key="seam_allowance")
     return x
 
 
@@ -127,7 +130,7 @@ def _closed_outline(x: np.ndarray, y: np.ndarray, base_allowance: float,
             if allowance > 0.0:
                 raise InputError(f"{name}_end_allowance = {allowance!r} m needs a {name} end "
                                  f"at least 0.1 mm wide; give a {name} fitting radius or a "
-                                 "seam allowance")
+                                 "seam allowance", key=f"{name}_end_allowance")
             y = y.copy()
             y[i] = 0.0
     upper = np.column_stack([x, y])
