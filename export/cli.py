@@ -46,6 +46,9 @@ def _parser() -> argparse.ArgumentParser:
     de.add_argument("mission", nargs="?", help="mission TOML file (default: built-in example)")
     de.add_argument("--out", required=True, metavar="DIR", help="output folder")
     de.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    de.add_argument("--usda", action="store_true",
+                    help="also write balloon.usda, the USD scene as text (balloon.usdc, the "
+                         "same scene as a binary crate, is always written)")
     de.add_argument("--no-html", action="store_true",
                     help="skip report.html (the report as a web page with a 3D viewer)")
     return p
@@ -140,7 +143,8 @@ def _design(args: argparse.Namespace) -> int:
             bar.n = done
             bar.refresh()
     try:
-        result = run_job(mission, args.out, progress=progress, html=not args.no_html)
+        result = run_job(mission, args.out, progress=progress, html=not args.no_html,
+                         usda=args.usda)
     finally:
         if bar is not None:
             bar.close()

@@ -23,9 +23,12 @@ from envelope.errors import InputError
 from envelope.loads import LoadTable, load_table, load_tables
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
 from gores import GorePattern, cut_gores
+from gores.caps import cut_cap_pieces
 
 from .atomic import write_files
+from .cutlists import caps_csv_text, tapes_csv_text
 from .cutting_table import cutting_table_text
+from .drawing import DrawingInfo
 from .dxf import dxf_text
 from .html import job_report_html
 from .mesh import display_meridian, revolve
@@ -121,12 +124,42 @@ def cut_mission_gores(mission: Mission, balloon: SizedBalloon) -> GorePattern:
                          base_fitting_radius=g.base_fitting_radius,
                          apex_fitting_radius=g.apex_fitting_radius, width=g.width,
                          station_spacing=g.station_spacing,
-                         areal_density=mission.envelope.areal_density)
+                         areal_density=mission.envelope.areal_density,
+                         apex_end_allowance=g.apex_end_allowance,
+                         base_end_allowance=g.base_end_allowance)
     except InputError as exc:
         # Name the value as the mission file does ([gores] section).
         if exc.key in type(g).model_fields:
             raise InputError(f"gores.{exc}", key=f"gores.{exc.key}") from None
         raise
+
+
+def cut_mission_caps(mission: Mission, balloon: SizedBalloon,
+                     gores: GorePattern) -> tuple[GorePattern, ...]:
+    """The cap piece patterns of a mission's caps (empty without caps)."""
+    if not mission.caps:
+        return ()
+    return cut_cap_pieces(balloon.meridian(stations=GORE_STATIONS), gores,
+                          [(c.length, c.areal_density) for c in mission.caps])
+
+
+def shop_products(mission: Mission, gores: GorePattern,
+                  caps: tuple[GorePattern, ...]) -> dict[str, bytes]:
+    """Drawings and cut lists: gore DXF/SVG, cutting table, tapes.csv, cap_k.dxf, caps.csv."""
+    info = DrawingInfo(mission.name, mission.revision, mission.envelope.film_density)
+    tapes = mission.tapes
+    out = {
+        "gore.dxf": dxf_text(gores, info).encode("utf-8"),
+        "gore.svg": svg_text(gores, info).encode("utf-8"),
+        "gore_cutting_table.csv": cutting_table_text(gores).encode("utf-8"),
+        "tapes.csv": tapes_csv_text(gores, tapes and tapes.linear_density,
+                                    tapes and tapes.strength).encode("utf-8"),
+    }
+    for k, piece in enumerate(caps, start=1):
+        out[f"cap_{k}.dxf"] = dxf_text(piece, info).encode("utf-8")
+    if caps:
+        out["caps.csv"] = caps_csv_text(caps, [c.length for c in mission.caps]).encode("utf-8")
+    return out
 
 
 def run_job(
@@ -135,6 +168,7 @@ def run_job(
     *,
     progress: Callable[[int], None] | None = None,
     html: bool = True,
+    usda: bool = False,
 ) -> JobResult:
     """Size, solve, cut, mesh and write every product of a mission into ``out_dir``.
 
@@ -147,12 +181,16 @@ def run_job(
         Called with the number of ascent shapes solved so far.
     html : bool, optional
         Also write ``report.html`` (the report as a web page with a 3D viewer).
+    usda : bool, optional
+        Also write ``balloon.usda``, the USD scene as text (``balloon.usdc``,
+        the same scene as a crate, is always written).
     """
     start = time.perf_counter()
     out = check_output(out_dir)
     balloon = size_mission(mission)
     states = ascent_states(balloon, mission.ascent_altitudes(), progress)
     gores = cut_mission_gores(mission, balloon)
+    caps = cut_mission_caps(mission, balloon, gores)
     n = gores.count
 
     # Stations graded like the collocation mesh: dense at the apex, where the
@@ -177,20 +215,19 @@ def run_job(
         "loads.md": load_tables_markdown(design_table, tables,
                                          title=f"Load tables: {mission.name}").encode("utf-8"),
         "ascent.csv": ascent_table_csv(states).encode("utf-8"),
-        "gore.dxf": dxf_text(gores).encode("utf-8"),
-        "gore.svg": svg_text(gores).encode("utf-8"),
-        "gore_cutting_table.csv": cutting_table_text(gores).encode("utf-8"),
-        "balloon.stl": stl_bytes(mesh),
+        **shop_products(mission, gores, caps),
+        "balloon.stl": stl_bytes(mesh, mission.name),
         "balloon.glb": glb_bytes(mesh),
-        "balloon.usda": b"",  # with balloon.usdc below, from one stage
+        **({"balloon.usda": b""} if usda else {}),  # with balloon.usdc, from one stage
         "balloon.usdc": b"",
         "profiles.png": profiles_png(family, labels),
         "tendon_load.png": tendon_load_png(family, balloon.weight, balloon.length_scale, n,
                                            labels),
         "gore.png": gore_png(gores),
     }
-    products["balloon.usda"], products["balloon.usdc"] = usd_bytes(design_m, n, frames,
-                                                                    segments=n)
+    text, products["balloon.usdc"] = usd_bytes(design_m, n, frames, usda=usda, segments=n)
+    if text is not None:
+        products["balloon.usda"] = text
     products["report.md"] = report_markdown(summary, states, tables,
                                             list(products)).encode("utf-8")
     if html:
@@ -249,6 +286,11 @@ def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentSta
         "gore_cut_width_m": gores.cut_width,
         "gore_film_area_m2": gores.total_cut_area,
         "gore_film_mass_kg": gores.film_mass,
+        "gore_edge_length_m": gores.edge_length,
+        "gore_cut_length_m": gores.cut_length,
+        "film_roll_length_m": gores.roll_length,
+        "film_waste_m2": gores.waste_area,
+        "film_waste_fraction": gores.waste_fraction,
         "apex_tendon_load_N": apex_total / n,
         "base_tendon_load_N": 2.0 * math.pi * d.tension_base * balloon.weight / n,
         "max_tendon_load_N": worst.tendon_load_max,

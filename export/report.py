@@ -21,6 +21,8 @@ FILE_NOTES: dict[str, str] = {
     "gore.dxf": "gore cutting pattern in mm, layers CUT/SEAL/STATIONS/TEXT (CAD, plotter/cutter)",
     "gore.svg": "gore pattern at true scale (browser, Inkscape)",
     "gore_cutting_table.csv": "cut and finished half widths by station (cutting table)",
+    "tapes.csv": "load-tape cut list: count, cut length fitting to fitting, mass, strength",
+    "caps.csv": "cap cut list: pieces, lengths, widths, film area and mass per cap",
     "balloon.stl": "float shape, binary STL in metres (slicers, CAD, MeshLab)",
     "balloon.glb": "float shape, glTF binary, Y up (browsers, Blender)",
     "balloon.usda": "USD scene: envelope, gores, tendons, loads, ascent animation "
@@ -30,6 +32,13 @@ FILE_NOTES: dict[str, str] = {
     "tendon_load.png": "figure: tendon load along the meridian",
     "gore.png": "figure: gore outline",
 }
+
+
+_CAP_NOTE = "cap piece pattern in mm, layers as gore.dxf (CAD, plotter/cutter)"
+
+
+def _note(name: str) -> str:
+    return FILE_NOTES.get(name, _CAP_NOTE if name.startswith("cap_") else "")
 
 
 def _row(label: str, value: str, unit: str = "") -> str:
@@ -123,7 +132,7 @@ def report_markdown(summary: Mapping, states: Sequence[AscentState],
         "| File | What it is |",
         "|:--|:--|",
     ]
-    lines += [f"| [{name}]({name}) | {FILE_NOTES.get(name, '')} |" for name in files]
+    lines += [f"| [{name}]({name}) | {_note(name)} |" for name in files]
     lines += [
         "",
         "Model: natural shape (no hoop stress, inextensible meridian, hydrostatic "

@@ -115,7 +115,7 @@ def check_svg(text: str) -> None:
     widths = [float(e.get("stroke-width")) for e in root.iter() if e.get("stroke-width")]
     assert widths and max(widths) <= 0.25
     laid = chromium_text_boxes(text)
-    assert laid["viewBox"] == pytest.approx(vb, abs=1e-3)
+    assert laid["viewBox"] == pytest.approx(vb, rel=1e-6, abs=1e-3)  # float32 in the browser
     x0, y0, w, h = vb
     assert len(laid["texts"]) == len(root.findall(".//svg:text", NS)) > 0
     for name, bx, by, bw, bh in laid["texts"]:

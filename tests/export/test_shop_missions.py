@@ -1,0 +1,101 @@
+"""Shop drawings and cut lists of real missions: the built-in example, every file in
+examples/, and variants with 3 and 1000 gores, caps, tapes and end allowances."""
+
+from __future__ import annotations
+
+import csv
+import io
+
+import numpy as np
+import pytest
+
+from export.job import cut_mission_caps, cut_mission_gores, shop_products, size_mission
+from export.mission import example_mission, load_mission, parse_mission
+from tests.export.shop_checks import check_dxf, check_svg
+from tests.helpers import EXAMPLES
+
+
+def _variant(base, count=None, **gores):
+    d = base.to_dict()
+    if count is not None:
+        d["gores"].pop("film_width", None)
+        d["gores"]["count"] = count
+    d["gores"].update(gores)
+    return d
+
+
+def _missions():
+    example = example_mission()
+    light = load_mission(EXAMPLES / "light.toml")
+    built = light.to_dict()
+    built["caps"] = [{"length": 4.0, "areal_density": 0.012},
+                     {"length": 9.0, "areal_density": 0.008}]
+    built["tapes"] = {"linear_density": 0.006, "strength": 2500.0}
+    built["gores"].update(apex_end_allowance=0.15, base_end_allowance=0.08)
+    built["revision"] = "C"
+    return {
+        "example": example,
+        **{p.stem: load_mission(p) for p in sorted(EXAMPLES.glob("*.toml"))},
+        "example-3-gores": parse_mission(_variant(example, count=3)),
+        "example-1000-gores": parse_mission(_variant(example, count=1000, seam_allowance=0.0)),
+        "light-caps-tapes": parse_mission(built),
+    }
+
+
+MISSIONS = _missions()
+
+
+@pytest.fixture(scope="module", params=sorted(MISSIONS))
+def shop(request):
+    mission = MISSIONS[request.param]
+    balloon = size_mission(mission)
+    gores = cut_mission_gores(mission, balloon)
+    caps = cut_mission_caps(mission, balloon, gores)
+    return mission, gores, caps, shop_products(mission, gores, caps)
+
+
+def test_gore_dxf_texts_inside_or_beside_the_gore(shop, tmp_path):
+    mission, gores, caps, files = shop
+    path = tmp_path / "gore.dxf"
+    path.write_bytes(files["gore.dxf"])
+    places = check_dxf(path, gores)
+    assert f"{mission.name} - GORE 1 OF {gores.count} - REVISION {mission.revision}" in (
+        places["outside"])
+    for k, piece in enumerate(caps, start=1):
+        path = tmp_path / f"cap_{k}.dxf"
+        path.write_bytes(files[f"cap_{k}.dxf"])
+        check_dxf(path, piece, lower="CAP EDGE")
+
+
+def test_gore_svg_texts_inside_the_view(shop):
+    check_svg(shop[3]["gore.svg"].decode("utf-8"))
+
+
+def test_cutting_table_stations_at_0_the_spacing_and_the_end(shop):
+    mission, gores, _, files = shop
+    table = list(csv.DictReader(io.StringIO(files["gore_cutting_table.csv"].decode())))
+    x = np.array([float(r["x_m"]) for r in table])
+    spacing = mission.gores.station_spacing
+    assert x[0] == 0.0
+    np.testing.assert_allclose(x[:-1], spacing * np.arange(x.size - 1), rtol=0, atol=5e-7)
+    assert x[-1] == pytest.approx(gores.length, abs=5e-7)
+    assert 0.0 < x[-1] - x[-2] <= spacing + 5e-7
+
+
+def test_cut_lists(shop):
+    mission, gores, caps, files = shop
+    (tape,) = csv.DictReader(io.StringIO(files["tapes.csv"].decode()))
+    g = mission.gores
+    assert int(tape["count"]) == gores.count
+    assert float(tape["cut_length_m"]) == pytest.approx(
+        gores.length + g.apex_end_allowance + g.base_end_allowance, abs=1e-4)
+    if mission.tapes is None:
+        assert tape["total_mass_kg"] == ""
+    else:
+        assert float(tape["total_mass_kg"]) == pytest.approx(
+            gores.count * mission.tapes.linear_density * float(tape["cut_length_m"]), rel=1e-5)
+    assert ("caps.csv" in files) == bool(mission.caps)
+    if mission.caps:
+        rows = list(csv.DictReader(io.StringIO(files["caps.csv"].decode())))
+        assert [float(r["length_from_apex_m"]) for r in rows] == [c.length for c in mission.caps]
+        assert len(caps) == len(mission.caps)
