@@ -47,8 +47,8 @@ def runs(tmp_path_factory):
     mission = load_mission(light_mission_file(tmp_path_factory.mktemp("mission"), steps=STEPS))
     first = tmp_path_factory.mktemp("a") / "first"
     second = tmp_path_factory.mktemp("b") / "second-run" / "deeper"
-    result = run_job(mission, first)
-    run_job(mission, second)
+    result = run_job(mission, first, usda=True)  # the text form too, to compare it
+    run_job(mission, second, usda=True)
     return result, snapshot(first), snapshot(second)
 
 
@@ -76,7 +76,7 @@ def test_separate_process_with_another_hash_seed(runs, tmp_path):
     out = tmp_path / "third"
     env = {**os.environ, "PYTHONHASHSEED": "4242"}
     proc = subprocess.run([sys.executable, "-m", "export.cli", "design", str(mission), "--out",
-                           str(out), "--quiet"], capture_output=True, text=True, env=env,
+                           str(out), "--quiet", "--usda"], capture_output=True, text=True, env=env,
                           cwd=tmp_path, timeout=300)
     assert proc.returncode == 0, proc.stderr
     three = snapshot(out)

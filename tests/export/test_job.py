@@ -24,7 +24,7 @@ SPEC_KEYS = {"sigma", "lambda_m", "volume_m3", "surface_area_m2", "gore_length_m
 @pytest.fixture(scope="module")
 def job(tmp_path_factory):
     out = tmp_path_factory.mktemp("job")
-    return run_job(example_mission(), out)
+    return run_job(example_mission(), out, usda=True)
 
 
 def test_summary_has_the_spec_keys(job):
@@ -39,6 +39,13 @@ def test_summary_has_the_spec_keys(job):
     # Gross lift balances payload plus film at float.
     assert summary["gross_lift_N"] == pytest.approx(
         9.80665 * (m.payload.mass + summary["film_mass_kg"]), rel=1e-8)
+    # The seal line is longer than the centre line; the roll holds N cut lengths.
+    assert summary["gore_edge_length_m"] > summary["gore_length_m"]
+    g = m.gores
+    assert summary["gore_cut_length_m"] == pytest.approx(
+        summary["gore_length_m"] + g.apex_end_allowance + g.base_end_allowance, rel=1e-15)
+    assert summary["film_roll_length_m"] == pytest.approx(
+        summary["n_gores"] * summary["gore_cut_length_m"], rel=1e-15)
 
 
 def test_every_file_is_written_and_no_temporary_left(job):
@@ -129,3 +136,6 @@ def test_design_command_prints_summary(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "gores" in out and "apex pressure" in out
     assert (tmp_path / "summary.json").exists()
+    # the USD text form only with --usda (the fixture's run asks for it)
+    assert (tmp_path / "balloon.usdc").exists() and not (tmp_path / "balloon.usda").exists()
+    assert (tmp_path / "tapes.csv").exists()
