@@ -71,7 +71,7 @@ def stations(s_lo: float, s_hi: float, spacing: float) -> np.ndarray:
                          key="station_spacing")
     x = spacing * np.arange(count, dtype=float)
     x = x[x < length - MIN_SEGMENT * (1.0 + 1e-6)]  # margin: the gap survives rounding
-    return s_lo + np.append(x, length)
+    return np.append(s_lo + x, s_hi)  # the end exactly: s_lo + length may round past it
 
 
 def _check_offset(edge: Edge, grid: np.ndarray, length: float) -> np.ndarray:

@@ -279,15 +279,15 @@ def test_gores(sigma: float, lambda_m: float, stations: int, count: int, seam_fr
                                full * spline(g.station_s), rtol=1e-12, atol=1e-12 * r_max)
     # At the meridian's own stations (always in the outline) the width needs no
     # interpolant: it is the station radius itself.
-    # The outline grid merges points closer than 1e-9 of the gore length, so a
-    # station may be represented by a neighbour that close; |dr/ds| <= 1 bounds
-    # the width change over that offset.
+    # The outline is thinned to vertices at least 0.1 mm apart (no shorter
+    # segment reaches a cutter), so a station may be represented by a neighbour
+    # that close; |dr/ds| <= 1 bounds the width change over that offset.
     inside = (m.s > g.s_base) & (m.s < g.s_apex)
     x_own = m.s[inside] - g.s_base
     j = np.clip(np.searchsorted(g.outline_x, x_own), 1, g.outline_x.size - 1)
     j = np.where(np.abs(g.outline_x[j - 1] - x_own) < np.abs(g.outline_x[j] - x_own), j - 1, j)
     offset = np.abs(g.outline_x[j] - x_own)
-    assert np.all(offset <= 1e-9 * g.length)
+    assert np.all(offset <= 1e-4)
     assert np.all(np.abs(count * 2.0 * g.outline_half_width[j] - full * m.r[inside])
                   <= full * offset + 1e-12 * full * r_max)
 
