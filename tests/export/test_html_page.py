@@ -184,10 +184,10 @@ def test_load_tables_folded_by_altitude_with_the_station_numbers(job):
 
 
 def test_viewer_frames_are_the_usd_frames(job):
-    """Positions, triangles, tendons and loads equal those of balloon.usda, frame by frame."""
+    """Positions, triangles, tendons and loads equal those of balloon.usdc, frame by frame."""
     result, out, _, page = job
     data = json.loads(page.script("application/json"))
-    stage = Usd.Stage.Open(str(out / "balloon.usda"))
+    stage = Usd.Stage.Open(str(out / "balloon.usdc"))
     mesh = UsdGeom.Mesh(stage.GetPrimAtPath("/Balloon/Envelope"))
     curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Balloon/Tendons"))
     times = mesh.GetPointsAttr().GetTimeSamples()
