@@ -9,10 +9,11 @@ import io
 import numpy as np
 import pytest
 
+from export.cli import main
 from export.job import cut_mission_caps, cut_mission_gores, shop_products, size_mission
 from export.mission import example_mission, load_mission, parse_mission
 from tests.export.shop_checks import check_dxf, check_svg
-from tests.helpers import EXAMPLES
+from tests.helpers import EXAMPLES, assert_one_line
 
 
 def _variant(base, count=None, **gores):
@@ -99,3 +100,17 @@ def test_cut_lists(shop):
         rows = list(csv.DictReader(io.StringIO(files["caps.csv"].decode())))
         assert [float(r["length_from_apex_m"]) for r in rows] == [c.length for c in mission.caps]
         assert len(caps) == len(mission.caps)
+
+
+def test_a_cap_inside_the_apex_fitting_is_exit_2_naming_the_cap(tmp_path, capsys):
+    # light.toml: apex fitting radius 0.25 m, so the gore ends about 0.25 m from the apex
+    text = (EXAMPLES / "light.toml").read_text()
+    path = tmp_path / "m.toml"
+    path.write_text(text + "\n[[caps]]\nlength = 3.0\nareal_density = 0.01\n"
+                    "\n[[caps]]\nlength = 0.05\nareal_density = 0.01\n")
+    out = tmp_path / "out"
+    code = main(["design", str(path), "--out", str(out), "--quiet"])
+    line = assert_one_line(code, capsys.readouterr().err, 2, "caps[2].length = 0.05",
+                           "allowed range")
+    assert "caps[1]" not in line
+    assert not out.exists()
