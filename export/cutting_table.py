@@ -1,16 +1,17 @@
 """CSV cutting table of a gore: the points a cutter marks at every station.
 
-One plain header row, then one row per station (the base trim, every
-``station_spacing`` metres of s, the apex trim), comma separated, ``\\n``
-line ends, metres with 6 decimals (1 um). Columns:
+One plain header row, then one row per station (the base end of the
+finished gore, every ``station_spacing`` metres from it, the apex end), comma
+separated, ``\\n`` line ends, metres with 6 decimals (1 um). Columns:
 
 ``station``
     1-based station number.
 ``s_m``
-    Arc length along the meridian from the base pole, m (the station label).
+    Arc length along the meridian from the base pole, m.
 ``x_m``
     Distance along the gore's centreline from its base end (base trim), m:
-    where to measure from on the flat gore (``s_m - s_base``).
+    what a tape measure laid on the gore reads, and the station label of the
+    drawings (``s_m - s_base``: 0, the spacing, ..., the gore length).
 ``finished_half_width_m``
     Half width of the finished gore (centreline to seal line) at ``x_m``, m.
 ``cut_half_width_m``

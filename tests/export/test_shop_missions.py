@@ -114,3 +114,16 @@ def test_a_cap_inside_the_apex_fitting_is_exit_2_naming_the_cap(tmp_path, capsys
                            "allowed range")
     assert "caps[1]" not in line
     assert not out.exists()
+
+
+def test_the_same_mission_gives_the_same_shop_files():
+    mission = MISSIONS["light-caps-tapes"]
+    runs = []
+    for _ in range(2):
+        balloon = size_mission(mission)
+        gores = cut_mission_gores(mission, balloon)
+        runs.append(shop_products(mission, gores, cut_mission_caps(mission, balloon, gores)))
+    assert sorted(runs[0]) == sorted(runs[1])
+    assert {"cap_1.dxf", "cap_2.dxf", "caps.csv", "tapes.csv"} <= set(runs[0])
+    for name in runs[0]:
+        assert runs[0][name] == runs[1][name], name
