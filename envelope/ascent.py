@@ -17,8 +17,10 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from .collocation import CollocationMesh
 from .errors import ConvergenceError, InputError
 from .model import N_STATES, is_natural
+from .phased import PhasedMeshSpec, PhasedSystems, layout_for, phase_bounds, weight_parameters
 from .shape import AscentShape, DesignShape, SolverDiagnostics
 from .system import ASCENT_MESH, MeshSpec, Systems, solve
 from .validate import check_real
@@ -89,6 +91,13 @@ def solve_ascent_series(
     if not isinstance(design, DesignShape):
         raise InputError("solve_ascent needs the DesignShape returned by solve_design")
     values = [check_real("tau", t, 1.0, TAU_MAX) for t in taus]
+    if design.weight.is_uniform:
+        return _sweep(design, values, progress, mesh)
+    return _resolved(design, values, progress, mesh)
+
+
+def _sweep(design: DesignShape, values: list[float], progress: Callable[[int], None] | None,
+           mesh: MeshSpec) -> tuple[AscentShape, ...]:
     order = sorted(range(len(values)), key=values.__getitem__)
     walker = _BranchWalker(design, mesh)
     out: list[AscentShape | None] = [None] * len(values)
@@ -99,16 +108,54 @@ def solve_ascent_series(
     return tuple(s for s in out if s is not None)
 
 
+#: Largest force balance error |tau*V - 1 - Lam*A_w| accepted for an ascent shape
+#: with caps or tapes before the sweep is repeated on a finer mesh.
+FORCE_BALANCE_TOL = 1e-6
+
+
+def _resolved(design: DesignShape, values: list[float], progress: Callable[[int], None] | None,
+              mesh: MeshSpec) -> tuple[AscentShape, ...]:
+    """With caps or tapes: the sweep, again on finer meshes until every force balance holds.
+
+    Heavy caps can pressurise the whole envelope (a > 0) and move the gas
+    away from the apex, where the default mesh is refined: then the mesh with
+    every interval halved, then a uniform one of as many intervals. A sweep
+    that misses the balance on all three is an error: a shape is never
+    returned as good when it is not. (A sweep that fails to converge raises
+    at once: finer meshes did not help in the cases measured.)
+    """
+    finer = (mesh.refined(2), MeshSpec(2 * mesh.intervals, mesh.degree, mesh.base_fraction,
+                                       1.0, 1.0))
+    shapes = _sweep(design, values, progress, mesh)
+    for candidate in (None, *finer):
+        if candidate is not None:
+            shapes = _sweep(design, values, None, candidate)
+        worst = max((s.diagnostics.force_balance for s in shapes), default=0.0)
+        if worst <= FORCE_BALANCE_TOL:
+            return shapes
+    raise ConvergenceError(
+        f"ascent shapes for sigma = {design.sigma:g} with caps and tapes are not resolved: "
+        f"force balance error {worst:.2g} above {FORCE_BALANCE_TOL:g} also on "
+        f"{finer[-1].intervals} intervals", {"force_balance": worst})
+
+
 class _BranchWalker:
     """Walks the ascent branch of one design shape toward growing tau."""
 
     def __init__(self, design: DesignShape, mesh: MeshSpec) -> None:
         self.design = design
-        self.mesh_spec = mesh
-        self.systems: Systems = mesh.systems()
-        m = self.systems.mesh
+        # With caps or tapes: the mesh graded like ``mesh`` in each phase between
+        # cap edges (fixed material points here); the weight parameters follow r_d.
+        self.mesh_spec: MeshSpec | PhasedMeshSpec = mesh
+        self.weight_params = np.zeros(0)
+        if not design.weight.is_uniform:
+            bounds = phase_bounds(design.weight, design.length)
+            self.mesh_spec = PhasedMeshSpec(layout_for(mesh, bounds), tuple(bounds.tolist()))
+            self.weight_params = weight_parameters(design.weight)
+        self.systems: Systems | PhasedSystems = self.mesh_spec.systems()
+        m = self.mesh_spec.mesh()
         self.ns = N_STATES * m.n_points
-        x0 = _design_on(design, self.systems)
+        x0 = _design_on(design, self.systems, m, self.weight_params)
         # r_d at every column; its Gauss columns enter the equations.
         self.design_radius = x0[2]
         self.r_d = x0[2, m.gauss_columns()]
@@ -201,7 +248,8 @@ class _BranchWalker:
         secant = self._secant()
         tangent = np.array([-1.0, 0.0]) if secant is None else secant
         params = np.concatenate((
-            [self.design.lam, self.design.length], self.r_d, self.point[self.ns:],
+            [self.design.lam, self.design.length], self.r_d, self.weight_params,
+            self.point[self.ns:],
             [tangent[0] / self.design.length, tangent[1]], [self.step]))
         sol, ok, iters, res = solve(self.systems.arclength, self.systems.arclength_residual,
                                     self._predict(self.step), params, tol=1e-6)
@@ -221,7 +269,8 @@ class _BranchWalker:
     def _fixed_tau(self, log_tau: float) -> tuple[np.ndarray, bool, int, float]:
         """Newton at fixed tau from the branch's prediction there."""
         guess = self._predict_at(log_tau)
-        params = np.concatenate(([self.design.lam, log_tau, self.design.length], self.r_d))
+        params = np.concatenate(([self.design.lam, log_tau, self.design.length], self.r_d,
+                                 self.weight_params))
         v = np.concatenate((guess[:self.ns], [guess[self.ns]]))
         sol, ok, iters, res = solve(self.systems.ascent, self.systems.ascent_residual, v, params)
         self.steps += 1
@@ -275,10 +324,12 @@ class _BranchWalker:
                                  seconds=time.perf_counter() - start)
         return AscentShape.converged(
             diag, sigma=self.design.sigma, tau=tau, a=float(a), length=self.design.length,
-            mesh_spec=self.mesh_spec, states=x, design_radius=self.design_radius)
+            mesh_spec=self.mesh_spec, states=x, design_radius=self.design_radius,
+            weight=self.design.weight)
 
 
-def _design_on(design: DesignShape, systems: Systems) -> np.ndarray:
+def _design_on(design: DesignShape, systems: Systems | PhasedSystems, mesh: CollocationMesh,
+               weight_params: np.ndarray) -> np.ndarray:
     """The design shape re-solved on the ascent mesh, shape (4, n_points).
 
     Starting from the design's polynomials evaluated on this mesh, Newton
@@ -287,11 +338,10 @@ def _design_on(design: DesignShape, systems: Systems) -> np.ndarray:
     a solution on the same mesh, with no interpolation error, and the branch
     starts exactly on the discrete design point.
     """
-    mesh = systems.mesh
     p = design.sample(mesh.point_t() * design.length)
     guess = np.concatenate((np.vstack((p.theta, p.Q, p.r, p.z)).T.ravel(), [design.length]))
     sol, ok, iters, res = solve(systems.design, systems.design_residual, guess,
-                                np.array([design.lam]))
+                                np.concatenate(([design.lam], weight_params)))
     if not ok:
         raise ConvergenceError(
             f"design shape for sigma = {design.sigma:g} did not converge on the ascent mesh",
