@@ -21,7 +21,7 @@ from .errors import ConvergenceError, InputError
 from .model import N_STATES, is_natural
 from .shape import AscentShape, DesignShape, SolverDiagnostics
 from .system import ASCENT_MESH, MeshSpec, Systems, solve
-from .validate import check_real
+from .validate import check_mesh_spec, check_real, check_sequence
 
 #: Largest volume ratio accepted (the balloon at about 5 % of its float volume
 #: has tau = 20; 1000 is far below any launch).
@@ -59,7 +59,7 @@ def solve_ascent(design: DesignShape, tau: float, *, mesh: MeshSpec = ASCENT_MES
     ConvergenceError
         The continuation could not reach tau.
     """
-    return solve_ascent_series(design, [tau], mesh=mesh)[0]
+    return solve_ascent_series(design, [check_real("tau", tau, 1.0, TAU_MAX)], mesh=mesh)[0]
 
 
 def solve_ascent_series(
@@ -88,7 +88,11 @@ def solve_ascent_series(
     """
     if not isinstance(design, DesignShape):
         raise InputError("solve_ascent needs the DesignShape returned by solve_design")
-    values = [check_real("tau", t, 1.0, TAU_MAX) for t in taus]
+    values = [check_real(f"taus[{i}]", t, 1.0, TAU_MAX) for i, t in enumerate(check_sequence(taus))]
+    check_mesh_spec(mesh)
+    if progress is not None and not callable(progress):
+        raise InputError(f"progress = {progress!r} is not callable; allowed: a function of "
+                         "the number of shapes done, or None")
     order = sorted(range(len(values)), key=values.__getitem__)
     walker = _BranchWalker(design, mesh)
     out: list[AscentShape | None] = [None] * len(values)

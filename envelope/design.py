@@ -14,7 +14,7 @@ from .errors import ConvergenceError
 from .model import BASE_VERTICAL_TENSION, N_STATES, is_natural, lam_from_sigma
 from .shape import DesignShape, SolverDiagnostics
 from .system import DESIGN_MESH, START_MESH, MeshSpec, Systems, solve
-from .validate import check_real
+from .validate import check_mesh_spec, check_real
 
 #: Largest Sigma accepted. The solver reaches Sigma = 4 with the default mesh;
 #: beyond that theta0 is within 0.1 degree of 90 and the shape is the elastica.
@@ -138,6 +138,7 @@ def solve_design(sigma: float, *, mesh: MeshSpec = DESIGN_MESH) -> DesignShape:
     :func:`initial_guess` on ``mesh`` itself, and then continues in Sigma.
     """
     sigma = check_real("sigma", sigma, 0.0, SIGMA_MAX)
+    check_mesh_spec(mesh)
     start = time.perf_counter()
     systems = mesh.systems()
     guess, start_iters = _start(mesh, systems, sigma)

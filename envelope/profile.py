@@ -10,10 +10,14 @@ from .errors import InputError
 
 
 def readonly(a: object) -> np.ndarray:
-    """Return a float64 copy of ``a`` that cannot be written to."""
-    out = np.array(a, dtype=float, copy=True)
-    out.setflags(write=False)
-    return out
+    """Return a float64 copy of ``a`` that cannot be changed at all.
+
+    The copy lives in an immutable ``bytes`` buffer: unlike an array merely
+    flagged read-only, ``setflags(write=True)`` and ``resize`` raise
+    ValueError on it and on every view of it, so a frozen result stays frozen.
+    """
+    arr = np.asarray(a, dtype=float)
+    return np.frombuffer(np.ascontiguousarray(arr).tobytes(), dtype=float).reshape(arr.shape)
 
 
 @dataclass(frozen=True)

@@ -271,14 +271,7 @@ class Shape:
         -------
         ShapeSample
         """
-        if isinstance(s, (int, np.integer)):
-            if s < 2:
-                raise InputError(f"number of stations = {s} is out of range; allowed [2, inf)")
-            t = np.linspace(0.0, 1.0, int(s))
-        else:
-            t = np.asarray(s, dtype=float) / self.length
-            if t.ndim != 1 or np.any(t < -1e-12) or np.any(t > 1 + 1e-12):
-                raise InputError(f"arc lengths must lie in [0, {self.length:g}]")
+        t = _stations(s, self.length)
         values = np.vstack((self.states, self.design_radius[None, :]))
         v = self.mesh.evaluate(values, t)
         # The poles lie on the axis by the boundary conditions; make it exact.
@@ -341,3 +334,32 @@ class DesignShape(Shape):
 @dataclass(frozen=True)
 class AscentShape(Shape):
     """A partially inflated shape below float: ``tau > 1``, the design's length and ``r_d``."""
+
+
+#: Most stations one sample may ask for (an int n): 10 million rows of 5 floats is 400 MB.
+MAX_STATIONS = 10_000_000
+
+
+def _stations(s: object, length: float) -> np.ndarray:
+    """Normalised arc lengths ``t`` in [0, 1] for :meth:`Shape.sample`, or InputError."""
+    if isinstance(s, (int, np.integer)) and not isinstance(s, bool):
+        if not 2 <= s <= MAX_STATIONS:
+            raise InputError(f"number of stations = {s} is out of range; allowed "
+                             f"[2, {MAX_STATIONS}]")
+        return np.linspace(0.0, 1.0, int(s))
+    try:
+        arc = np.asarray(s, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise InputError(f"arc lengths must be an int or a 1-D array of numbers, got "
+                         f"{type(s).__name__}") from None
+    if arc.ndim != 1:
+        raise InputError(f"arc lengths must be a 1-D array (or an int number of stations), "
+                         f"got an array of shape {arc.shape}")
+    if not np.all(np.isfinite(arc)):
+        raise InputError("arc lengths must be finite numbers; got NaN or inf")
+    t = arc / length
+    bad = (t < -1e-12) | (t > 1 + 1e-12)
+    if np.any(bad):
+        raise InputError(f"arc length {float(arc[bad][0])!r} is out of range; "
+                         f"allowed [0, {length!r}]")
+    return t

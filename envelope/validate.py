@@ -41,8 +41,12 @@ def check_real(
     """
     rng = _range_text(low, high, low_open, high_open, unit)
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise InputError(f"{name} = {value!r} is not a number; allowed range {rng}")
-    x = float(value)
+        raise InputError(f"{name} = {_short(value)} is not a number; allowed range {rng}")
+    try:
+        x = float(value)
+    except OverflowError:
+        # An int too large for a float (10**400): out of any range we allow.
+        raise InputError(f"{name} = {_short(value)} is out of range; allowed range {rng}") from None
     if not math.isfinite(x):
         raise InputError(f"{name} = {x!r} is not finite; allowed range {rng}")
     too_low = x <= low if low_open else x < low
@@ -63,10 +67,44 @@ def check_int(name: str, value: object, low: int, high: int | None = None) -> in
         if isinstance(value, float) and value.is_integer():
             value = int(value)
         else:
-            raise InputError(f"{name} = {value!r} is not a whole number; allowed range {rng}")
+            raise InputError(f"{name} = {_short(value)} is not a whole number; allowed range {rng}")
     if value < low or (high is not None and value > high):
-        raise InputError(f"{name} = {value!r} is out of range; allowed range {rng}")
+        raise InputError(f"{name} = {_short(value)} is out of range; allowed range {rng}")
     return int(value)
+
+
+def check_sequence(value: object, name: str = "taus") -> list:
+    """``value`` as a list, or InputError if it is not a sequence of values.
+
+    A bare number or a 0-d array (``2.0``, ``np.array(2.0)``) is refused with a
+    message saying a sequence was expected, rather than a TypeError on ``len``;
+    a string is refused too (it is a sequence of characters, never of numbers).
+    """
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
+        raise InputError(f"{name} = {_short(value)} is not a sequence; allowed: a list or 1-D "
+                         "array of numbers")
+    if getattr(value, "ndim", 1) != 1:
+        raise InputError(f"{name} must be 1-D, got an array of shape {value.shape}")
+    return list(value)
+
+
+def check_mesh_spec(mesh: object) -> None:
+    """InputError unless ``mesh`` is a :class:`envelope.system.MeshSpec`."""
+    from .system import MeshSpec  # here: validate is imported by system's own imports
+
+    if not isinstance(mesh, MeshSpec):
+        raise InputError(f"mesh = {_short(mesh)} is not a MeshSpec; allowed: an "
+                         "envelope.system.MeshSpec (the default if omitted)")
+
+
+def _short(value: object, most: int = 40) -> str:
+    """``repr(value)``, cut to ``most`` characters: a 400-digit integer stays one short line."""
+    try:
+        text = repr(value)
+    except ValueError:
+        # int.__repr__ refuses more than sys.get_int_max_str_digits() digits.
+        return f"<integer of about {int(value).bit_length() * 0.30103:.0f} digits>"
+    return text if len(text) <= most else f"{text[:most - 20]}...{text[-12:]} ({len(text)} chars)"
 
 
 def _range_text(low: float, high: float, low_open: bool, high_open: bool, unit: str) -> str:
