@@ -1,90 +1,92 @@
-"""Atomic file writes: serialise first, then write temporary files and rename them."""
+"""All-or-nothing, recoverable writes of a set of files into one folder.
+
+:func:`write_files` follows one protocol (the README's "What a write
+guarantees" says what it promises):
+
+1. **lock** the folder (``fcntl.flock`` on the folder itself, exclusive):
+   writers of one folder take turns, so their files never interleave;
+2. **recover** what a writer killed in the middle left behind: a commit
+   journal is rolled forward (its staged files renamed into place), stale
+   staged files are removed;
+3. **check** every target: an existing one must be a file this process may
+   replace (not a folder, nor another user's file in a sticky folder);
+4. **stage** every file in full beside its target (``.NAME.balloon-XXXX.tmp``),
+   flushed and fsynced;
+5. **commit**: write the journal (the list of renames, itself renamed into
+   place: the commit point), do the renames, fsync the folder, remove the
+   journal. SIGINT and SIGTERM are held back during the commit and delivered
+   after it, so an interrupt leaves the old set or the new one.
+
+A failure before the commit point leaves the folder as it was; a SIGKILL or
+power loss after it leaves the journal, and the next write into that folder
+completes the commit before doing anything else.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import errno
+import fcntl
+import json
 import os
+import signal
+import stat
 import tempfile
-from collections.abc import Mapping
+import threading
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 
-
-def _stage(path: Path, data: bytes) -> str:
-    """Write ``data`` to a new temporary file beside ``path``; return its name."""
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    except OSError as exc:
-        # Name the file the user asked for, not the temporary one.
-        raise OSError(exc.errno, exc.strerror, str(path)) from None
-    try:
-        # mkstemp creates the file 0600; give it the mode a plain open() would.
-        os.fchmod(fd, 0o666 & ~_umask())
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-    except BaseException:
-        _remove(tmp)
-        raise
-    return tmp
+#: The commit journal's name in the folder: a JSON list of [staged, target] names.
+JOURNAL = ".balloon-commit.json"
+#: Staged files are named ``.NAME`` + this + random + ``.tmp``.
+_STAGE_TAG = ".balloon-"
+_STAGED_GLOB = f".*{_STAGE_TAG}*.tmp"
 
 
-def _remove(tmp: str) -> None:
-    try:
-        os.unlink(tmp)
-    except FileNotFoundError:
-        pass
-
-
-def write_files(folder: str | os.PathLike[str], products: Mapping[str, bytes]) -> list[Path]:
-    """Write several files into ``folder`` all or nothing, as far as a file system allows.
-
-    Every file is first written in full to a temporary file beside its target;
-    only when all of them are written are they renamed over their targets. If
-    any write fails (disk full, I/O error), the temporary files are removed
-    and the folder is left exactly as it was.
+def write_files(folder: str | os.PathLike[str], products: Mapping[str, bytes], *,
+                create: bool = False) -> list[Path]:
+    """Write several files into ``folder``, all or nothing (see the module notes).
 
     Parameters
     ----------
     folder : path
-        Existing folder.
+        Target folder.
     products : mapping of str to bytes
         File name (no folder part) to content, in writing order.
+    create : bool
+        Create ``folder`` (and its parents) if missing; the folders created
+        are removed again if the write fails, so a failed job leaves no
+        empty folder behind.
 
     Returns
     -------
     list of Path
         The files written, in order.
+
+    Raises
+    ------
+    OSError
+        A file could not be written, or a target cannot be replaced; the
+        error's ``filename`` is the product's path, never a temporary file.
     """
     folder = Path(folder)
-    staged: list[tuple[str, Path]] = []
+    targets = [folder / _plain_name(name) for name in products]
+    created = _make_folders(folder) if create else []
     try:
-        for name, data in products.items():
-            target = folder / name
-            staged.append((_stage(target, data), target))
+        with _locked(folder) as fd:
+            recover(folder, fd)
+            for target in targets:
+                _check_replaceable(target)
+            staged = _stage_all(targets, list(products.values()))
+            _commit(folder, fd, staged)
     except BaseException:
-        for tmp, _ in staged:
-            _remove(tmp)
+        _remove_empty(created)
         raise
-    done = 0
-    try:
-        for tmp, target in staged:
-            os.replace(tmp, target)
-            done += 1
-    except BaseException:
-        # A rename failed (rare: an I/O error): the folder now holds the files
-        # renamed so far; remove the rest of the temporary files.
-        for tmp, _ in staged[done:]:
-            _remove(tmp)
-        raise
-    return [target for _, target in staged]
+    return targets
 
 
 def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     """Write ``data`` to ``path`` atomically (:func:`write_files` for one file).
-
-    The bytes go to a temporary file in the same folder, which is flushed,
-    fsynced and renamed over ``path``; on any error the temporary file is
-    removed and ``path`` is left as it was.
 
     Parameters
     ----------
@@ -103,12 +105,220 @@ def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     return path
 
 
+def write_text(path: str | os.PathLike[str], text: str) -> Path:
+    """Write ``text`` (UTF-8, ``\\n`` line ends) to ``path`` atomically."""
+    return write_bytes(path, text.encode("utf-8"))
+
+
+def recover(folder: Path, folder_fd: int) -> None:
+    """Finish a commit a killed writer left in ``folder``, and remove stale staged files.
+
+    Called with the folder locked. A journal names renames that were due when
+    the writer stopped: every staged file it names that still exists is
+    renamed over its target (so the folder holds that writer's complete new
+    set). Staged files without a journal belong to a writer that stopped
+    before its commit point: they are removed, leaving the old set.
+    """
+    journal = folder / JOURNAL
+    try:
+        entries = json.loads(journal.read_bytes())
+    except FileNotFoundError:
+        entries = []
+    except (OSError, ValueError):
+        entries = []  # unreadable: the journal is renamed in whole, so this is not ours
+    pairs = [(folder / s, folder / t) for s, t in _journal_pairs(entries)]
+    if pairs:
+        _rename_all(pairs)
+        os.fsync(folder_fd)
+    with contextlib.suppress(FileNotFoundError):
+        journal.unlink()
+    for stale in folder.glob(_STAGED_GLOB):
+        with contextlib.suppress(OSError):
+            stale.unlink()
+
+
+# -- the steps ---------------------------------------------------------------------------------
+
+def _plain_name(name: str) -> str:
+    if not name or name != Path(name).name or name in (".", "..") or name == JOURNAL:
+        raise ValueError(f"product name {name!r} must be a plain file name")
+    return name
+
+
+def _make_folders(folder: Path) -> list[Path]:
+    """Create ``folder`` and missing parents; the ones created, deepest first."""
+    missing = []
+    p = folder
+    while not p.exists() and p != p.parent:
+        missing.append(p)
+        p = p.parent
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, str(folder)) from None
+    return missing
+
+
+def _remove_empty(created: list[Path]) -> None:
+    for p in created:
+        with contextlib.suppress(OSError):
+            p.rmdir()  # only if still empty
+
+
+@contextlib.contextmanager
+def _locked(folder: Path) -> Iterator[int]:
+    """An exclusive advisory lock on ``folder`` (its own descriptor); yields the fd."""
+    try:
+        fd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, str(folder)) from None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield fd
+    finally:
+        os.close(fd)  # releases the lock
+
+
+def _check_replaceable(target: Path) -> None:
+    """OSError naming ``target`` if a rename could not put a file there."""
+    try:
+        st = os.lstat(target)
+    except FileNotFoundError:
+        return
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, str(target)) from None
+    if stat.S_ISDIR(st.st_mode):
+        raise OSError(errno.EISDIR, "it is a folder, not a file: nothing was written",
+                      str(target))
+    if not (stat.S_ISREG(st.st_mode) or stat.S_ISLNK(st.st_mode)):
+        raise OSError(errno.EEXIST, "it exists and is not a regular file: nothing was written",
+                      str(target))
+    folder = os.stat(target.parent)
+    uid = os.geteuid()
+    if folder.st_mode & stat.S_ISVTX and uid not in (0, st.st_uid, folder.st_uid):
+        # In a sticky folder (/tmp) only the owner may replace a file.
+        raise OSError(errno.EPERM, "it belongs to another user in a shared folder and cannot "
+                      "be replaced: nothing was written", str(target))
+
+
+def _stage_all(targets: list[Path], data: list[bytes]) -> list[tuple[Path, Path]]:
+    staged: list[tuple[Path, Path]] = []
+    try:
+        for target, content in zip(targets, data, strict=True):
+            staged.append((_stage(target, content), target))
+    except BaseException:
+        for tmp, _ in staged:
+            _remove(tmp)
+        raise
+    return staged
+
+
+def _stage(path: Path, data: bytes) -> Path:
+    """Write ``data`` to a new staged file beside ``path``; return its path."""
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}{_STAGE_TAG}", suffix=".tmp",
+                                   dir=path.parent)
+    except OSError as exc:
+        # Name the file the user asked for, not the temporary one.
+        raise OSError(exc.errno, exc.strerror, str(path)) from None
+    try:
+        # mkstemp creates the file 0600; give it the mode a plain open() would.
+        os.fchmod(fd, 0o666 & ~_umask())
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+    except OSError as exc:
+        _remove(tmp)
+        raise OSError(exc.errno, exc.strerror, str(path)) from None
+    except BaseException:
+        _remove(tmp)
+        raise
+    return Path(tmp)
+
+
+def _commit(folder: Path, fd: int, staged: list[tuple[Path, Path]]) -> None:
+    """Journal, rename, fsync, drop the journal; interrupts held back meanwhile."""
+    entries = [[tmp.name, target.name] for tmp, target in staged]
+    try:
+        journal = _stage(folder / JOURNAL, json.dumps(entries).encode("utf-8"))
+    except BaseException:
+        for tmp, _ in staged:
+            _remove(tmp)
+        raise
+    with _signals_held():
+        try:
+            os.replace(journal, folder / JOURNAL)  # the commit point
+            os.fsync(fd)
+        except BaseException:
+            for tmp, _ in [*staged, (journal, None)]:
+                _remove(tmp)
+            raise
+        try:
+            _rename_all(staged)
+            os.fsync(fd)
+        finally:
+            # Whatever could be renamed was: the journal has done its work.
+            _remove(folder / JOURNAL)
+            for tmp, _ in staged:
+                _remove(tmp)
+
+
+def _rename_all(pairs: list[tuple[Path, Path]]) -> None:
+    """Rename every staged file that exists over its target; raise the first failure after."""
+    first: OSError | None = None
+    for tmp, target in pairs:
+        try:
+            os.replace(tmp, target)
+        except FileNotFoundError:
+            continue  # renamed before the writer stopped
+        except OSError as exc:
+            first = first or OSError(exc.errno, exc.strerror, str(target))
+    if first is not None:
+        raise first
+
+
+def _journal_pairs(entries: object) -> list[tuple[str, str]]:
+    """The [staged, target] pairs of a journal that are plain names of ours; others dropped."""
+    out = []
+    if isinstance(entries, list):
+        for e in entries:
+            if (isinstance(e, list) and len(e) == 2 and all(isinstance(n, str) for n in e)
+                    and all(n == Path(n).name and n not in ("", ".", "..") for n in e)
+                    and e[0].startswith(f".{e[1]}{_STAGE_TAG}") and e[0].endswith(".tmp")):
+                out.append((e[0], e[1]))
+    return out
+
+
+@contextlib.contextmanager
+def _signals_held() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM back inside the block; deliver the first one after it."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    pending: list[int] = []
+    old = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        handler = signal.getsignal(sig)
+        if handler in (signal.SIG_IGN, None):
+            continue
+        old[sig] = handler
+        signal.signal(sig, lambda signum, frame: pending.append(signum))
+    try:
+        yield
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+        if pending:
+            signal.raise_signal(pending[0])
+
+
+def _remove(tmp: Path | str) -> None:
+    with contextlib.suppress(FileNotFoundError):
+        os.unlink(tmp)
+
+
 def _umask() -> int:
     mask = os.umask(0o022)
     os.umask(mask)
     return mask
-
-
-def write_text(path: str | os.PathLike[str], text: str) -> Path:
-    """Write ``text`` (UTF-8, ``\\n`` line ends) to ``path`` atomically."""
-    return write_bytes(path, text.encode("utf-8"))

@@ -1,10 +1,10 @@
 """The main job: a mission file in, every design product out (``balloon design``).
 
 All products are computed and serialised in memory first; only then are the
-files written, all or nothing (:func:`export.atomic.write_files`: every file
-to a temporary file, then all renamed). A bad input or a failed solve
-therefore writes nothing, and a write that fails half-way leaves the folder
-as it was.
+files written, all or nothing (:func:`export.atomic.write_files`: folder
+locked, every file staged in full, then a journalled commit of the renames).
+A bad input or a failed solve therefore writes nothing (not even the output
+folder), and a write that fails half-way leaves the folder as it was.
 """
 
 from __future__ import annotations
@@ -94,13 +94,6 @@ def check_output(out_dir: str | os.PathLike[str]) -> Path:
         raise InputError(f"output folder {str(out)!r} cannot be created: "
                          f"{str(parent)!r} is not a writable folder")
     return out
-
-
-def _make_folder(out: Path) -> None:
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"output folder {str(out)!r} cannot be created: {exc.strerror}") from exc
 
 
 def size_mission(mission: Mission) -> SizedBalloon:
@@ -193,8 +186,7 @@ def run_job(
                                                                     segments=n)
     products["report.md"] = report_markdown(summary, states, tables,
                                             list(products)).encode("utf-8")
-    _make_folder(out)
-    files = tuple(write_files(out, products))
+    files = tuple(write_files(out, products, create=True))
     return JobResult(mission, balloon, states, gores, summary, files,
                      time.perf_counter() - start)
 
