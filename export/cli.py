@@ -8,7 +8,12 @@
 Exit status: 0 done; 1 a file could not be written (nothing is left
 half-written); 2 bad input (one line on stderr naming the value and its
 allowed range, no traceback, no files written); 3 a solver did not converge
-(its diagnostics on stderr).
+(its diagnostics on stderr); 130 interrupted (SIGINT or SIGTERM: one line,
+the output folder holds its old files or the complete new set).
+
+Only the standard library is imported at module level: the signal handlers
+are in place before the solvers (CasADi takes about half a second to import)
+are loaded, so an interrupt during the imports is handled like any other.
 """
 
 from __future__ import annotations
@@ -16,16 +21,19 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
+import threading
 from collections.abc import Sequence
 from pathlib import Path
-
-from envelope.errors import BalloonError, ConvergenceError, InputError
-from envelope.validate import check_real
 
 EXIT_FAILURE = 1
 EXIT_INPUT = 2
 EXIT_CONVERGENCE = 3
+EXIT_INTERRUPTED = 130
+
+#: Most --tau values one ``balloon shape`` solves (one sweep; 10000 take about 10 s).
+TAU_COUNT_MAX = 10000
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -51,6 +59,9 @@ def _parser() -> argparse.ArgumentParser:
 
 def _number(name: str, text: str, low: float, high: float) -> float:
     """``text`` as a number in [low, high], or an InputError naming both."""
+    from envelope.errors import InputError
+    from envelope.validate import check_real
+
     try:
         value = float(text)
     except ValueError:
@@ -80,7 +91,13 @@ def _protect_negative_numbers(argv: Sequence[str]) -> list[str]:
 
 
 def _check_plot_path(path: str) -> None:
-    folder = Path(path).expanduser().resolve().parent
+    from envelope.errors import InputError
+
+    target = Path(path).expanduser()
+    if target.is_dir():
+        raise InputError(f"--plot {path!r} is a folder; allowed: a PNG file name, e.g. "
+                         f"{str(target / 'shape.png')!r}")
+    folder = target.resolve().parent
     if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
         raise InputError(f"--plot {path!r}: folder {str(folder)!r} does not exist or is "
                          "not writable")
@@ -89,8 +106,12 @@ def _check_plot_path(path: str) -> None:
 def _shape(args: argparse.Namespace) -> int:
     from envelope.ascent import TAU_MAX, solve_ascent_series
     from envelope.design import SIGMA_MAX, solve_design
+    from envelope.errors import InputError
 
     sigma = _number("--sigma", args.sigma, 0.0, SIGMA_MAX)
+    if len(args.tau or []) > TAU_COUNT_MAX:
+        raise InputError(f"--tau: {len(args.tau)} values given; allowed: at most "
+                         f"{TAU_COUNT_MAX} values in one run")
     taus = [_number("--tau", t, 1.0, TAU_MAX) for t in args.tau or []]
     if args.plot:
         _check_plot_path(args.plot)
@@ -121,10 +142,13 @@ def _shape(args: argparse.Namespace) -> int:
 
 
 def _design(args: argparse.Namespace) -> int:
-    from .job import run_job
-    from .mission import example_mission, load_mission
+    from .mission import example_mission
+    from .readfile import load_mission_file
 
-    mission = load_mission(args.mission) if args.mission else example_mission()
+    # The mission is checked before the job's modules (and ezdxf, matplotlib) load.
+    mission = load_mission_file(args.mission) if args.mission else example_mission()
+    from .job import run_job
+
     bar = None
     progress = None
     if not args.quiet:
@@ -168,8 +192,28 @@ def summary_text(result) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``balloon`` command; returns the exit status."""
+    restore = _catch_sigterm()
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        return _interrupted()
+    except RuntimeError as exc:
+        # CasADi turns an interrupt inside its solver into RuntimeError.
+        if "KeyboardInterrupt" in str(exc):
+            return _interrupted()
+        raise
+    finally:
+        restore()
+
+
+def _main(argv: Sequence[str] | None) -> int:
     args = _parser().parse_args(_protect_negative_numbers(
         sys.argv[1:] if argv is None else argv))
+    from .environ import prepare_environment
+
+    prepare_environment()
+    from envelope.errors import BalloonError, ConvergenceError, InputError
+
     try:
         status = _shape(args) if args.command == "shape" else _design(args)
         # Flush here, inside the handlers: a closed pipe (| head) then ends
@@ -182,25 +226,55 @@ def main(argv: Sequence[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     except InputError as exc:
-        print(f"balloon: error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
+        return _say(f"balloon: error: {exc}", EXIT_INPUT)
     except ConvergenceError as exc:
         diag = ", ".join(f"{k} = {v:.3g}" if isinstance(v, float) else f"{k} = {v}"
                          for k, v in exc.diagnostics.items())
-        print(f"balloon: solver did not converge: {exc}" + (f" ({diag})" if diag else ""),
-              file=sys.stderr)
-        return EXIT_CONVERGENCE
+        return _say(f"balloon: solver did not converge: {exc}" + (f" ({diag})" if diag else ""),
+                    EXIT_CONVERGENCE)
     except BalloonError as exc:
-        print(f"balloon: error: {exc}", file=sys.stderr)
-        return EXIT_FAILURE
+        return _say(f"balloon: error: {exc}", EXIT_FAILURE)
     except OSError as exc:
         # A file that could not be written (disk full, I/O error): nothing was
         # left half-written (see export.atomic.write_files).
         where = f" {exc.filename}" if exc.filename else ""
-        print(f"balloon: error: could not write{where}: {exc.strerror or exc}", file=sys.stderr)
-        return EXIT_FAILURE
-    except KeyboardInterrupt:
-        return 130
+        return _say(f"balloon: error: could not write{where}: {exc.strerror or exc}",
+                    EXIT_FAILURE)
+
+
+def one_line(text: str) -> str:
+    """``text`` with every non-printable character escaped (``\\n``, ``\\x1b``, ...).
+
+    A newline or a terminal escape sequence in a key, a value or a path the
+    user gave must neither split the one-line message nor reach the terminal.
+    """
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in text)
+
+
+def _say(message: str, status: int) -> int:
+    """Print ``message`` as one clean line on stderr; return ``status``."""
+    print(one_line(message), file=sys.stderr)
+    return status
+
+
+def _interrupted() -> int:
+    return _say("balloon: interrupted (no file was left half-written)", EXIT_INTERRUPTED)
+
+
+def _catch_sigterm():
+    """Make SIGTERM raise KeyboardInterrupt like SIGINT; return the undo."""
+    if threading.current_thread() is not threading.main_thread():
+        return lambda: None
+    old = signal.getsignal(signal.SIGTERM)
+    if old is signal.SIG_IGN:
+        return lambda: None
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, interrupt)
+    return lambda: signal.signal(signal.SIGTERM, old)
 
 
 if __name__ == "__main__":
