@@ -239,7 +239,10 @@ class _BranchWalker:
         if tau == 1.0:
             return self._shape(self.point[:self.ns], 0.0, 1.0, 0, 0.0, start)
         target = math.log(tau)
-        while self.steps < _MAX_STEPS:
+        # The budget is per target: a sweep of m taus may take m times as many
+        # solves (one landing each) without ever stalling.
+        budget = self.steps + _MAX_STEPS
+        while self.steps < budget:
             lt = self.point[self.ns + 1]
             secant = self._secant()
             if secant is not None and lt + self.step * secant[1] >= target:

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from envelope.errors import InputError
+from envelope.limits import check_launch_altitude
 from envelope.loads import LoadTable, load_table, load_tables
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
 from gores import GorePattern, cut_gores
@@ -144,6 +145,9 @@ def run_job(
     """
     start = time.perf_counter()
     out = check_output(out_dir)
+    # Before any solve: the ascent must be able to start there (solver range, distinct steps).
+    check_launch_altitude(mission.ascent.launch_altitude, mission.float.altitude,
+                          mission.ascent.steps)
     balloon = size_mission(mission)
     states = ascent_states(balloon, mission.ascent_altitudes(), progress)
     gores = cut_mission_gores(mission, balloon)
