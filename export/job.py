@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from envelope.errors import InputError
+from envelope.errors import BalloonError, InputError
 from envelope.limits import check_launch_altitude
 from envelope.loads import LoadTable, load_table, load_tables
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
@@ -167,7 +167,7 @@ def run_job(
     family, labels = _family(states)
 
     products: dict[str, bytes] = {
-        "summary.json": (json.dumps(summary, indent=2) + "\n").encode("utf-8"),
+        "summary.json": _strict_json(summary),
         "report.md": b"",  # filled in last: it links every other file
         "loads_design.csv": load_table_csv(design_table).encode("utf-8"),
         "loads.json": load_tables_json(design_table, tables).encode("utf-8"),
@@ -193,6 +193,19 @@ def run_job(
     files = tuple(write_files(out, products, create=True))
     return JobResult(mission, balloon, states, gores, summary, files,
                      time.perf_counter() - start)
+
+
+def _strict_json(obj: dict) -> bytes:
+    """``obj`` as indented JSON; BalloonError naming the key if a value is NaN or inf.
+
+    Python's json writes NaN and Infinity, which are not JSON: a reader such as
+    ``JSON.parse`` refuses the whole file. No product may hold them.
+    """
+    bad = [k for k, v in obj.items() if isinstance(v, float) and not math.isfinite(v)]
+    if bad:
+        raise BalloonError(f"summary.json would hold a non-finite {bad[0]} = {obj[bad[0]]!r}: "
+                           "the mission is outside what the model can compute; nothing written")
+    return (json.dumps(obj, indent=2, allow_nan=False) + "\n").encode("utf-8")
 
 
 def _family(states: tuple[AscentState, ...], most: int = 9) -> tuple[list, list[str]]:
