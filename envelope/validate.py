@@ -39,20 +39,22 @@ def check_real(
     -------
     float
     """
-    rng = _range_text(low, high, low_open, high_open, unit)
+    rng = range_text(low, high, low_open, high_open, unit)
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise InputError(f"{name} = {_short(value)} is not a number; allowed range {rng}")
+        raise InputError(f"{name} = {_short(value)} is not a number; allowed range {rng}",
+                         key=name)
     try:
         x = float(value)
     except OverflowError:
         # An int too large for a float (10**400): out of any range we allow.
-        raise InputError(f"{name} = {_short(value)} is out of range; allowed range {rng}") from None
+        raise InputError(f"{name} = {_short(value)} is out of range; allowed range {rng}",
+                         key=name) from None
     if not math.isfinite(x):
-        raise InputError(f"{name} = {x!r} is not finite; allowed range {rng}")
+        raise InputError(f"{name} = {x!r} is not finite; allowed range {rng}", key=name)
     too_low = x <= low if low_open else x < low
     too_high = x >= high if high_open else x > high
     if too_low or too_high:
-        raise InputError(f"{name} = {x!r} is out of range; allowed range {rng}")
+        raise InputError(f"{name} = {x!r} is out of range; allowed range {rng}", key=name)
     return x
 
 
@@ -67,9 +69,11 @@ def check_int(name: str, value: object, low: int, high: int | None = None) -> in
         if isinstance(value, float) and value.is_integer():
             value = int(value)
         else:
-            raise InputError(f"{name} = {_short(value)} is not a whole number; allowed range {rng}")
+            raise InputError(f"{name} = {_short(value)} is not a whole number; allowed range "
+                             f"{rng}", key=name)
     if value < low or (high is not None and value > high):
-        raise InputError(f"{name} = {_short(value)} is out of range; allowed range {rng}")
+        raise InputError(f"{name} = {_short(value)} is out of range; allowed range {rng}",
+                         key=name)
     return int(value)
 
 
@@ -82,9 +86,9 @@ def check_sequence(value: object, name: str = "taus") -> list:
     """
     if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
         raise InputError(f"{name} = {_short(value)} is not a sequence; allowed: a list or 1-D "
-                         "array of numbers")
+                         "array of numbers", key=name)
     if getattr(value, "ndim", 1) != 1:
-        raise InputError(f"{name} must be 1-D, got an array of shape {value.shape}")
+        raise InputError(f"{name} must be 1-D, got an array of shape {value.shape}", key=name)
     return list(value)
 
 
@@ -94,7 +98,7 @@ def check_mesh_spec(mesh: object) -> None:
 
     if not isinstance(mesh, MeshSpec):
         raise InputError(f"mesh = {_short(mesh)} is not a MeshSpec; allowed: an "
-                         "envelope.system.MeshSpec (the default if omitted)")
+                         "envelope.system.MeshSpec (the default if omitted)", key="mesh")
 
 
 def _short(value: object, most: int = 40) -> str:
@@ -107,7 +111,8 @@ def _short(value: object, most: int = 40) -> str:
     return text if len(text) <= most else f"{text[:most - 20]}...{text[-12:]} ({len(text)} chars)"
 
 
-def _range_text(low: float, high: float, low_open: bool, high_open: bool, unit: str) -> str:
+def range_text(low: float, high: float, low_open: bool, high_open: bool, unit: str) -> str:
+    """The interval in words: ``(0, 86000] m``; an infinite end is open."""
     lo = "(" if low_open or math.isinf(low) else "["
     hi = ")" if high_open or math.isinf(high) else "]"
     u = f" {unit}" if unit else ""
