@@ -29,12 +29,12 @@ import errno
 import fcntl
 import json
 import os
-import signal
 import stat
 import tempfile
-import threading
 from collections.abc import Iterator, Mapping
 from pathlib import Path
+
+from .signals import check_interrupt, held_signals
 
 #: The commit journal's name in the folder: a JSON list of [staged, target] names.
 JOURNAL = ".balloon-commit.json"
@@ -77,7 +77,14 @@ def write_files(folder: str | os.PathLike[str], products: Mapping[str, bytes], *
             recover(folder, fd)
             for target in targets:
                 _check_replaceable(target)
-            staged = _stage_all(targets, list(products.values()))
+            try:
+                staged = _stage_all(targets, list(products.values()))
+                check_interrupt()  # an interrupt a library swallowed must not commit
+            except BaseException:
+                # By name pattern, not by a list: an interrupt can land between
+                # mkstemp and the bookkeeping. With the lock held, all are ours.
+                _discard_staged(folder)
+                raise
             _commit(folder, fd, staged)
     except BaseException:
         _remove_empty(created)
@@ -132,6 +139,11 @@ def recover(folder: Path, folder_fd: int) -> None:
         os.fsync(folder_fd)
     with contextlib.suppress(FileNotFoundError):
         journal.unlink()
+    _discard_staged(folder)
+
+
+def _discard_staged(folder: Path) -> None:
+    """Remove every staged file in ``folder`` (called with the folder locked)."""
     for stale in folder.glob(_STAGED_GLOB):
         with contextlib.suppress(OSError):
             stale.unlink()
@@ -202,15 +214,8 @@ def _check_replaceable(target: Path) -> None:
 
 
 def _stage_all(targets: list[Path], data: list[bytes]) -> list[tuple[Path, Path]]:
-    staged: list[tuple[Path, Path]] = []
-    try:
-        for target, content in zip(targets, data, strict=True):
-            staged.append((_stage(target, content), target))
-    except BaseException:
-        for tmp, _ in staged:
-            _remove(tmp)
-        raise
-    return staged
+    return [(_stage(target, content), target) for target, content in zip(targets, data,
+                                                                          strict=True)]
 
 
 def _stage(path: Path, data: bytes) -> Path:
@@ -243,16 +248,15 @@ def _commit(folder: Path, fd: int, staged: list[tuple[Path, Path]]) -> None:
     try:
         journal = _stage(folder / JOURNAL, json.dumps(entries).encode("utf-8"))
     except BaseException:
-        for tmp, _ in staged:
-            _remove(tmp)
+        _discard_staged(folder)
         raise
-    with _signals_held():
+    with held_signals():
         try:
             os.replace(journal, folder / JOURNAL)  # the commit point
             os.fsync(fd)
         except BaseException:
-            for tmp, _ in [*staged, (journal, None)]:
-                _remove(tmp)
+            _remove(folder / JOURNAL)
+            _discard_staged(folder)
             raise
         try:
             _rename_all(staged)
@@ -288,29 +292,6 @@ def _journal_pairs(entries: object) -> list[tuple[str, str]]:
                     and e[0].startswith(f".{e[1]}{_STAGE_TAG}") and e[0].endswith(".tmp")):
                 out.append((e[0], e[1]))
     return out
-
-
-@contextlib.contextmanager
-def _signals_held() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM back inside the block; deliver the first one after it."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    pending: list[int] = []
-    old = {}
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        handler = signal.getsignal(sig)
-        if handler in (signal.SIG_IGN, None):
-            continue
-        old[sig] = handler
-        signal.signal(sig, lambda signum, frame: pending.append(signum))
-    try:
-        yield
-    finally:
-        for sig, handler in old.items():
-            signal.signal(sig, handler)
-        if pending:
-            signal.raise_signal(pending[0])
 
 
 def _remove(tmp: Path | str) -> None:

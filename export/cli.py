@@ -21,9 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import signal
 import sys
-import threading
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -147,7 +145,10 @@ def _design(args: argparse.Namespace) -> int:
 
     # The mission is checked before the job's modules (and ezdxf, matplotlib) load.
     mission = load_mission_file(args.mission) if args.mission else example_mission()
-    from .job import run_job
+    from .signals import held_signals
+
+    with held_signals():  # usd-core's import would swallow an interrupt (see .signals)
+        from .job import run_job
 
     bar = None
     progress = None
@@ -192,9 +193,13 @@ def summary_text(result) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``balloon`` command; returns the exit status."""
-    restore = _catch_sigterm()
+    from .signals import check_interrupt, install
+
+    restore = install()
     try:
-        return _main(argv)
+        status = _main(argv)
+        check_interrupt()  # one a library swallowed: the run was still interrupted
+        return status
     except KeyboardInterrupt:
         return _interrupted()
     except RuntimeError as exc:
@@ -260,21 +265,6 @@ def _say(message: str, status: int) -> int:
 
 def _interrupted() -> int:
     return _say("balloon: interrupted (no file was left half-written)", EXIT_INTERRUPTED)
-
-
-def _catch_sigterm():
-    """Make SIGTERM raise KeyboardInterrupt like SIGINT; return the undo."""
-    if threading.current_thread() is not threading.main_thread():
-        return lambda: None
-    old = signal.getsignal(signal.SIGTERM)
-    if old is signal.SIG_IGN:
-        return lambda: None
-
-    def interrupt(signum, frame):
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, interrupt)
-    return lambda: signal.signal(signal.SIGTERM, old)
 
 
 if __name__ == "__main__":
