@@ -92,7 +92,7 @@ def solve_ascent_series(
     check_mesh_spec(mesh)
     if progress is not None and not callable(progress):
         raise InputError(f"progress = {progress!r} is not callable; allowed: a function of "
-                         "the number of shapes done, or None")
+                         "the number of shapes done, or None", key="progress")
     order = sorted(range(len(values)), key=values.__getitem__)
     walker = _BranchWalker(design, mesh)
     out: list[AscentShape | None] = [None] * len(values)

@@ -58,9 +58,9 @@ def _which_set(folder: Path, sets: dict[str, dict[str, bytes]]) -> str:
     return "mixed"
 
 
-def _writer(folder: Path, tag: str, *extra: str) -> subprocess.Popen:
+def _writer(folder: Path, tag: str, delay: str = str(DELAY), *extra: str) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "tests.slow_writer", str(folder), tag,
-                             str(DELAY), *extra], cwd=ROOT, stdout=subprocess.DEVNULL,
+                             delay, *extra], cwd=ROOT, stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True)
 
 
@@ -113,7 +113,7 @@ def test_signal_at_a_random_moment_of_the_write_step(old_folder, sig, seed):
 
 def test_a_kill_between_two_renames_is_rolled_forward(old_folder):
     """The worst moment, made certain: SIGKILL after the journal and 5 of the 16 renames."""
-    proc = _writer(old_folder, "new", "6")  # rename 1 is the journal's
+    proc = _writer(old_folder, "new", str(DELAY), "6")  # rename 1 is the journal's
     proc.wait(timeout=60)
     assert proc.returncode == -signal.SIGKILL
     assert (old_folder / JOURNAL).exists()
@@ -127,7 +127,7 @@ def test_a_kill_between_two_renames_is_rolled_forward(old_folder):
 
 
 def test_a_kill_before_the_journal_leaves_the_old_set(old_folder):
-    proc = _writer(old_folder, "new", "0")  # killed at the journal's rename
+    proc = _writer(old_folder, "new", str(DELAY), "0")  # killed at the journal's rename
     proc.wait(timeout=60)
     assert proc.returncode == -signal.SIGKILL
     assert len(_leftovers(old_folder)) == 17  # 16 staged files and the staged journal
@@ -137,14 +137,20 @@ def test_a_kill_before_the_journal_leaves_the_old_set(old_folder):
 
 
 def test_two_writers_on_one_folder_leave_one_complete_set(old_folder):
-    """Started together, each with a slowed write step of about half a second: without
-    the folder lock their renames interleave."""
-    a, b = _writer(old_folder, "A"), _writer(old_folder, "B")
-    for p in (a, b):
+    """A slow writer is staging when a fast one starts. Without the folder lock the fast one
+    would clean the slow one's staged files away as stale and write its set, and the slow
+    one would then rename what it staged after that over part of it (a mixed folder);
+    with the lock the fast one waits, and its set is the complete one left."""
+    slow = _writer(old_folder, "A", "0.03")
+    end = time.monotonic() + 60
+    while len(_leftovers(old_folder)) < 3:  # the slow writer has staged a few files
+        assert slow.poll() is None and time.monotonic() < end
+        time.sleep(0.005)
+    fast = _writer(old_folder, "B", "0")
+    for p in (slow, fast):
         _, err = p.communicate(timeout=120)
         assert p.returncode == 0, err
-    sets = {"A": product_set("A"), "B": product_set("B")}
-    assert _which_set(old_folder, sets) in sets, sorted(os.listdir(old_folder))
+    assert _which_set(old_folder, {"B": product_set("B")}) == "B", sorted(os.listdir(old_folder))
     assert _leftovers(old_folder) == []
 
 
