@@ -97,6 +97,25 @@ def check_output(out_dir: str | os.PathLike[str]) -> Path:
     return out
 
 
+#: Largest ascent steps x gores of one job. The USD stage holds a mesh of
+#: MESH_STATIONS x gores points for every ascent step, and it dominates time,
+#: memory and output: measured here, 500 steps x 54 gores took 31 s, 1.2 GB and
+#: wrote 0.40 GB; 16 x 1000 took 24 s, 1.2 GB, 0.25 GB; 2000 x 54 took 93 s,
+#: 3.8 GB, 1.56 GB (linear beyond). 30000 keeps a job near the first two.
+JOB_SIZE_MAX = 30_000
+
+
+def check_job_size(steps: int, gores: int, gore_key: str = "gores.count") -> None:
+    """InputError naming ``ascent.steps`` and the gore key if steps x gores > JOB_SIZE_MAX."""
+    if steps * gores > JOB_SIZE_MAX:
+        raise InputError(
+            f"ascent.steps = {steps} with {gores} gores ({gore_key}) is too large a job: "
+            f"steps x gores = {steps * gores}; allowed: at most {JOB_SIZE_MAX} (the USD "
+            f"animation holds one mesh of {MESH_STATIONS} x gores points per step), e.g. "
+            f"ascent.steps <= {max(JOB_SIZE_MAX // gores, 2)} for {gores} gores",
+            key="ascent.steps")
+
+
 def size_mission(mission: Mission) -> SizedBalloon:
     """The sized design shape of a mission."""
     fl = mission.float
@@ -144,9 +163,11 @@ def run_job(
     check_launch_altitude(mission.ascent.launch_altitude, mission.float.altitude,
                           mission.ascent.steps)
     balloon = size_mission(mission)
-    states = ascent_states(balloon, mission.ascent_altitudes(), progress)
     gores = cut_mission_gores(mission, balloon)
     n = gores.count
+    check_job_size(mission.ascent.steps, n, "gores.film_width" if mission.gores.count is None
+                   else "gores.count")
+    states = ascent_states(balloon, mission.ascent_altitudes(), progress)
 
     # Stations graded like the collocation mesh: dense at the apex, where the
     # gas bubble sits at low altitude, and at the base.

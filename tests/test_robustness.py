@@ -383,3 +383,32 @@ def test_sample_refuses_bad_stations_with_the_right_reason(shape, s, words):
     if isinstance(s, float) and 0 <= s <= shape.length:
         assert "must lie in" not in str(info.value)  # the old message, wrong for 2.5
 
+
+
+# -- very large jobs ----------------------------------------------------------------------------
+
+def test_a_job_of_too_many_steps_times_gores_is_refused_before_the_ascent(tmp_path, capsys,
+                                                                          monkeypatch):
+    """1000 gores x 31 steps: over JOB_SIZE_MAX, refused with both keys named, and before
+    a single ascent shape is solved."""
+    import envelope.sizing
+    from export.job import JOB_SIZE_MAX
+
+    def no_ascent(*args, **kwargs):
+        raise AssertionError("the ascent was solved before the size check")
+
+    monkeypatch.setattr("export.job.ascent_states", no_ascent)
+    assert envelope.sizing.ascent_states is not no_ascent
+    f = tmp_path / "big.toml"
+    text = _light_text(steps=str(JOB_SIZE_MAX // 1000 + 1))
+    f.write_text(text.replace("film_width = 1.6", "count = 1000"))
+    _design_fails(tmp_path, capsys, f, "ascent.steps = 31", "1000 gores", "gores.count",
+                  f"at most {JOB_SIZE_MAX}", "ascent.steps <= 30")
+
+
+def test_the_light_example_at_the_size_limit_is_accepted():
+    from export.job import JOB_SIZE_MAX, check_job_size
+
+    check_job_size(JOB_SIZE_MAX // 54, 54)  # no error at the limit
+    with pytest.raises(InputError, match="gores.film_width"):
+        check_job_size(JOB_SIZE_MAX // 54 + 1, 54, "gores.film_width")
