@@ -293,6 +293,14 @@ def test_a_sweep_of_more_taus_than_the_old_step_budget(capsys):
     assert abs(s.tau * s.volume - (1.0 + s.lam * s.design_area)) < 1e-7
 
 
+def test_balloon_shape_with_2100_tau_values(capsys):
+    taus = [f"{t:.10g}" for t in np.geomspace(1.0, TAU_MAX, 2100)]
+    code, out, err = _cli(["shape", "--sigma", "0.5", "--json", "--tau", *taus], capsys)
+    assert (code, err) == (0, "")
+    objs = json.loads(out)
+    assert len(objs) == 2100 and objs[-1]["tau"] == TAU_MAX
+
+
 def test_too_many_tau_values_on_the_command_line(capsys):
     code, out, err = _cli(["shape", "--sigma", "0.5", "--tau",
                            *["2"] * (TAU_COUNT_MAX + 1)], capsys)
