@@ -420,3 +420,46 @@ def test_the_light_example_at_the_size_limit_is_accepted():
     check_job_size(JOB_SIZE_MAX // 54, 54)  # no error at the limit
     with pytest.raises(InputError, match="gores.film_width"):
         check_job_size(JOB_SIZE_MAX // 54 + 1, 54, "gores.film_width")
+
+
+def test_a_home_of_another_user_is_redirected(tmp_path, monkeypatch):
+    """What an ordinary user with HOME=/root meets (this suite runs as root, for whom no
+    folder is closed): every look inside HOME fails with PermissionError. Simulated at
+    the os level; the redirection is then checked with ezdxf's and matplotlib's own
+    path functions."""
+    import ezdxf._options
+    import matplotlib
+
+    from export.environ import prepare_environment
+
+    foreign = tmp_path / "root"
+    foreign.mkdir()
+    real_stat, real_mkdir = os.stat, os.mkdir
+
+    def closed(path) -> bool:
+        p = os.fspath(path)
+        return p.startswith(str(foreign)) and p != str(foreign)
+
+    def stat(path, *args, **kwargs):
+        if closed(path):
+            raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), os.fspath(path))
+        return real_stat(path, *args, **kwargs)
+
+    def mkdir(path, *args, **kwargs):
+        if closed(path):
+            raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), os.fspath(path))
+        return real_mkdir(path, *args, **kwargs)
+
+    for var in ("MPLCONFIGDIR", "XDG_CONFIG_HOME", "XDG_CACHE_HOME"):
+        monkeypatch.delenv(var, raising=False)
+    monkeypatch.setenv("HOME", str(foreign))
+    monkeypatch.setattr(os, "stat", stat)
+    monkeypatch.setattr(os, "mkdir", mkdir)
+    with pytest.raises(PermissionError):  # what ezdxf met before: its config lookup fails
+        ezdxf._options.config_home_path().joinpath("ezdxf.ini").exists()
+    redirected = prepare_environment()
+    assert sorted(redirected) == ["MPLCONFIGDIR", "XDG_CACHE_HOME", "XDG_CONFIG_HOME"]
+    config = ezdxf._options.config_home_path()
+    assert not str(config).startswith(str(foreign))
+    assert config.joinpath("ezdxf.ini").exists() is False  # no PermissionError now
+    assert matplotlib._get_config_or_cache_dir(lambda: None) == redirected["MPLCONFIGDIR"]
