@@ -360,6 +360,6 @@ def _stations(s: object, length: float) -> np.ndarray:
     t = arc / length
     bad = (t < -1e-12) | (t > 1 + 1e-12)
     if np.any(bad):
-        raise InputError(f"arc length {float(arc[bad][0])!r} is out of range; "
-                         f"allowed [0, {length!r}]")
+        raise InputError(f"arc lengths must lie in [0, {length!r}]; got "
+                         f"{float(arc[bad][0])!r}")
     return t
