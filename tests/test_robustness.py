@@ -2,38 +2,28 @@
 
 Reading the mission file (bounded, never blocking), one-line messages with no
 raw control characters, the output write step (targets checked first, the
-product named, no empty folder after a full disk), HOME that cannot be used,
-the documented ranges (many --tau values, launch altitudes), and the Python
-API misused (immutable results, arguments of the wrong kind).
+product named, no empty folder after a full disk) and HOME that cannot be
+used. The documented ranges and the Python API are in ``test_limits.py``,
+interrupts and two writers in ``test_interrupts.py``, the fuzzing in
+``test_fuzz_missions.py``.
 """
 
 from __future__ import annotations
 
 import errno
 import json
-import math
 import os
 import signal
 import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 import export.atomic
-from envelope import atmosphere
-from envelope.ascent import TAU_MAX, solve_ascent, solve_ascent_series
-from envelope.design import solve_design
 from envelope.errors import InputError
-from envelope.limits import (
-    MIN_ALTITUDE_STEP,
-    check_launch_altitude,
-    highest_launch_altitude,
-    lowest_launch_altitude,
-)
 from export.atomic import write_bytes, write_files
-from export.cli import EXIT_FAILURE, EXIT_INPUT, TAU_COUNT_MAX, main, one_line
+from export.cli import EXIT_FAILURE, EXIT_INPUT, main, one_line
 from export.readfile import MISSION_MAX_BYTES, parse_toml, read_mission_bytes
 from tests.helpers import LIGHT, assert_one_line, snapshot
 
@@ -278,148 +268,6 @@ def test_prepare_environment_keeps_a_usable_home(tmp_path, monkeypatch):
     set_ = prepare_environment()
     assert sorted(set_) == ["MPLCONFIGDIR", "XDG_CACHE_HOME", "XDG_CONFIG_HOME"]
     assert not (tmp_path / "missing").exists()
-
-
-# -- documented ranges -----------------------------------------------------------------------
-
-def test_a_sweep_of_more_taus_than_the_old_step_budget(capsys):
-    """2500 values from 1 to TAU_MAX: more landings than the old global budget of 2000."""
-    design = solve_design(1.0)
-    taus = np.geomspace(1.0, TAU_MAX, 2500)
-    shapes = solve_ascent_series(design, taus)
-    assert len(shapes) == 2500 and shapes[-1].tau == TAU_MAX
-    # An independent check of the last: the force balance tau*V = 1 + Lam*A_d.
-    s = shapes[-1]
-    assert abs(s.tau * s.volume - (1.0 + s.lam * s.design_area)) < 1e-7
-
-
-def test_balloon_shape_with_2100_tau_values(capsys):
-    taus = [f"{t:.10g}" for t in np.geomspace(1.0, TAU_MAX, 2100)]
-    code, out, err = _cli(["shape", "--sigma", "0.5", "--json", "--tau", *taus], capsys)
-    assert (code, err) == (0, "")
-    objs = json.loads(out)
-    assert len(objs) == 2100 and objs[-1]["tau"] == TAU_MAX
-
-
-def test_too_many_tau_values_on_the_command_line(capsys):
-    code, out, err = _cli(["shape", "--sigma", "0.5", "--tau",
-                           *["2"] * (TAU_COUNT_MAX + 1)], capsys)
-    assert_one_line(code, err, EXIT_INPUT, "--tau", f"at most {TAU_COUNT_MAX}")
-    assert out == ""
-
-
-def test_lowest_launch_altitude_against_the_atmosphere():
-    """Checked with volume_ratio, the atmosphere's own tau: within the limit at the
-    returned altitude, beyond it a metre below."""
-    assert lowest_launch_altitude(36000.0) == 0.0  # tau(0) = 169 there
-    for h_float in (68000.0, 75000.0, 86000.0):
-        low = lowest_launch_altitude(h_float)
-        assert 0.0 < low < h_float
-        assert atmosphere.volume_ratio(low, h_float) <= TAU_MAX
-        assert atmosphere.volume_ratio(low - 1.0, h_float) > TAU_MAX
-
-
-def test_float_above_the_solver_range_names_the_launch_altitude(tmp_path, capsys):
-    f = tmp_path / "high.toml"
-    f.write_text(_light_text(altitude="70000.0"))
-    low = lowest_launch_altitude(70000.0)
-    _design_fails(tmp_path, capsys, f, "ascent.launch_altitude = 0.0", f"[{low:g}, ")
-
-
-def test_launch_a_rounding_step_below_float(tmp_path, capsys):
-    f = tmp_path / "close.toml"
-    f.write_text(_light_text(launch_altitude=repr(math.nextafter(30000.0, 0.0))))
-    _design_fails(tmp_path, capsys, f, "ascent.launch_altitude = 29999.999999999996",
-                  "allowed range", "ascent steps")
-    high = highest_launch_altitude(30000.0, 16)
-    assert high == pytest.approx(30000.0 - 15 * MIN_ALTITUDE_STEP)
-    assert check_launch_altitude(high, 30000.0, 16) == high
-    steps = np.linspace(high, 30000.0, 16)
-    assert np.all(np.diff(steps) > 0.0)
-
-
-# -- the Python API ---------------------------------------------------------------------------
-
-@pytest.fixture(scope="module")
-def shape():
-    return solve_design(0.5)
-
-
-def test_result_arrays_cannot_be_made_writable_or_resized(shape):
-    r_max = shape.r_max
-    arrays = [shape.states, shape.design_radius, shape.sample(11).r,
-              shape.meridian(10.0, 1.0e4, 0.06, 11).r]
-    for a in arrays:
-        with pytest.raises(ValueError):
-            a.setflags(write=True)
-        with pytest.raises(ValueError):
-            a.resize(3, refcheck=False)
-        with pytest.raises(ValueError):
-            a[0] = 1.0
-    assert shape.r_max == r_max and shape.states.shape[1] > 3
-
-
-@pytest.mark.parametrize("call, name", [
-    pytest.param(lambda d: solve_design(10**400), "sigma", id="sigma=10**400"),
-    pytest.param(lambda d: solve_design(0.5, mesh=None), "mesh", id="design-mesh=None"),
-    pytest.param(lambda d: solve_ascent_series(d, 2.0), "taus", id="taus=2.0"),
-    pytest.param(lambda d: solve_ascent_series(d, np.array(2.0)), "taus", id="taus=array(2.0)"),
-    pytest.param(lambda d: solve_ascent_series(d, [2.0], mesh=None), "mesh", id="mesh=None"),
-    pytest.param(lambda d: solve_ascent_series(d, [2.0], progress=5), "progress",
-                 id="progress=5"),
-    pytest.param(lambda d: solve_ascent(d, 10**400), "tau", id="tau=10**400"),
-])
-def test_misused_api_raises_input_error_naming_the_argument(shape, call, name):
-    with pytest.raises(InputError) as info:
-        call(shape)
-    assert str(info.value).startswith(name), str(info.value)
-    assert info.value.key == name
-
-
-@pytest.mark.parametrize("s, words", [
-    pytest.param([math.nan], "finite", id="nan"),
-    pytest.param([0.0, math.inf], "finite", id="inf"),
-    pytest.param(2.5, "1-D", id="a-bare-float"),
-    pytest.param([[0.5]], "1-D", id="2-D"),
-    pytest.param([-0.5], "-0.5", id="below-0"),
-    pytest.param(True, "1-D", id="bool"),
-])
-def test_sample_refuses_bad_stations_with_the_right_reason(shape, s, words):
-    with pytest.raises(InputError, match="arc length") as info:
-        shape.sample(s)
-    assert words in str(info.value)
-    if isinstance(s, float) and 0 <= s <= shape.length:
-        assert "must lie in" not in str(info.value)  # the old message, wrong for 2.5
-
-
-
-# -- very large jobs ----------------------------------------------------------------------------
-
-def test_a_job_of_too_many_steps_times_gores_is_refused_before_the_ascent(tmp_path, capsys,
-                                                                          monkeypatch):
-    """1000 gores x 31 steps: over JOB_SIZE_MAX, refused with both keys named, and before
-    a single ascent shape is solved."""
-    import envelope.sizing
-    from export.job import JOB_SIZE_MAX
-
-    def no_ascent(*args, **kwargs):
-        raise AssertionError("the ascent was solved before the size check")
-
-    monkeypatch.setattr("export.job.ascent_states", no_ascent)
-    assert envelope.sizing.ascent_states is not no_ascent
-    f = tmp_path / "big.toml"
-    text = _light_text(steps=str(JOB_SIZE_MAX // 1000 + 1))
-    f.write_text(text.replace("film_width = 1.6", "count = 1000"))
-    _design_fails(tmp_path, capsys, f, "ascent.steps = 31", "1000 gores", "gores.count",
-                  f"at most {JOB_SIZE_MAX}", "ascent.steps <= 30")
-
-
-def test_the_light_example_at_the_size_limit_is_accepted():
-    from export.job import JOB_SIZE_MAX, check_job_size
-
-    check_job_size(JOB_SIZE_MAX // 54, 54)  # no error at the limit
-    with pytest.raises(InputError, match="gores.film_width"):
-        check_job_size(JOB_SIZE_MAX // 54 + 1, 54, "gores.film_width")
 
 
 def test_a_home_of_another_user_is_redirected(tmp_path, monkeypatch):
