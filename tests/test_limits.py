@@ -57,23 +57,17 @@ def _design_fails(tmp_path: Path, capsys, mission: Path | str, *words: str) -> s
 
 # -- documented ranges -----------------------------------------------------------------------
 
-def test_a_sweep_of_more_taus_than_the_old_step_budget(capsys):
-    """2500 values from 1 to TAU_MAX: more landings than the old global budget of 2000."""
-    design = solve_design(1.0)
-    taus = np.geomspace(1.0, TAU_MAX, 2500)
-    shapes = solve_ascent_series(design, taus)
-    assert len(shapes) == 2500 and shapes[-1].tau == TAU_MAX
-    # An independent check of the last: the force balance tau*V = 1 + Lam*A_d.
-    s = shapes[-1]
-    assert abs(s.tau * s.volume - (1.0 + s.lam * s.design_area)) < 1e-7
-
-
 def test_balloon_shape_with_2100_tau_values(capsys):
     taus = [f"{t:.10g}" for t in np.geomspace(1.0, TAU_MAX, 2100)]
     code, out, err = _cli(["shape", "--sigma", "0.5", "--json", "--tau", *taus], capsys)
     assert (code, err) == (0, "")
     objs = json.loads(out)
     assert len(objs) == 2100 and objs[-1]["tau"] == TAU_MAX
+    # More landings than the old global budget of 2000 solves, every one balanced:
+    # tau*V = 1 + Lam*A_d, relative to the total weight, Lam = Sigma / (2*pi)**(1/3).
+    lam = 0.5 / (2.0 * math.pi) ** (1.0 / 3.0)
+    for o in objs[1::300] + objs[-1:]:
+        assert abs(o["force_balance_error"]) < 1e-8 * (1.0 + lam * o["design_area"]), o["tau"]
 
 
 def test_too_many_tau_values_on_the_command_line(capsys):
