@@ -159,6 +159,17 @@ def test_a_target_that_is_a_folder_stops_the_write_before_any_rename(old_set):
     assert sorted(os.listdir(old_set)) == ["a.txt", "loads.md", "z.txt"]
 
 
+def test_another_users_file_in_a_sticky_folder_stops_the_write(old_set, monkeypatch):
+    """In a sticky folder (/tmp) only a file's owner may replace it; seen as another user
+    (the suite runs as root, who may: the effective uid is faked), nothing is renamed."""
+    old_set.chmod(0o1777)
+    monkeypatch.setattr(os, "geteuid", lambda: 4242)  # owns neither the folder nor the files
+    with pytest.raises(OSError) as info:
+        write_files(old_set, NEW)
+    assert info.value.errno == errno.EPERM and info.value.filename == str(old_set / "a.txt")
+    assert snapshot(old_set) == {"a.txt": b"old a", "loads.md": b"old loads", "z.txt": b"old z"}
+
+
 def test_the_cli_names_the_product_that_cannot_be_replaced(tmp_path, capsys):
     out = tmp_path / "out"
     (out / "loads.md").mkdir(parents=True)
