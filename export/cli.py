@@ -195,7 +195,7 @@ def summary_text(result) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``balloon`` command; returns the exit status."""
-    from .signals import check_interrupt, install
+    from .signals import check_interrupt, install, the_run_is_over
 
     restore = install()
     try:
@@ -210,7 +210,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _interrupted()
         raise
     finally:
-        restore()
+        # As the command (argv from sys.argv) the process exits next: a signal then
+        # must not print a traceback from the interpreter's exit. Called from Python,
+        # the caller's handlers come back.
+        if argv is None:
+            the_run_is_over()
+        else:
+            restore()
 
 
 def _main(argv: Sequence[str] | None) -> int:

@@ -39,6 +39,14 @@ def install() -> Callable[[], None]:
     return undo
 
 
+def the_run_is_over() -> None:
+    """Ignore SIGINT and SIGTERM from now on: the command has its exit status and exits."""
+    if threading.current_thread() is threading.main_thread():
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            if signal.getsignal(sig) is _interrupt:
+                signal.signal(sig, signal.SIG_IGN)
+
+
 def check_interrupt() -> None:
     """Raise KeyboardInterrupt if an interrupt arrived (and was swallowed on the way)."""
     if _received:
