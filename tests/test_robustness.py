@@ -13,6 +13,7 @@ from __future__ import annotations
 import errno
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -136,6 +137,13 @@ def test_control_characters_in_the_mission_path_are_escaped(tmp_path, capsys):
     assert line.isprintable()
 
 
+def _two_steps(folder: Path) -> Path:
+    """The light example with 2 ascent steps (a job that reaches its write step quickly)."""
+    f = folder / "two-steps.toml"
+    f.write_text(_light_text(steps="2"))
+    return f
+
+
 # -- the write step ---------------------------------------------------------------------------
 
 @pytest.fixture
@@ -173,27 +181,32 @@ def test_another_users_file_in_a_sticky_folder_stops_the_write(old_set, monkeypa
 def test_the_cli_names_the_product_that_cannot_be_replaced(tmp_path, capsys):
     out = tmp_path / "out"
     (out / "loads.md").mkdir(parents=True)
-    code, _, err = _cli(["design", str(LIGHT), "--out", str(out), "--quiet"], capsys)
+    code, _, err = _cli(["design", str(_two_steps(tmp_path)), "--out", str(out), "--quiet"],
+                        capsys)
     line = assert_one_line(code, err, EXIT_FAILURE, str(out / "loads.md"), "folder")
     assert ".tmp" not in line
     assert sorted(os.listdir(out)) == ["loads.md"]
 
 
 def test_a_full_disk_names_the_file_and_leaves_no_new_folder(tmp_path, monkeypatch, capsys):
-    real = export.atomic._stage
-    calls = []
+    """The disk fills on the third file's fsync: the OS error carries no file name (as a
+    real ENOSPC from write or fsync does not); the line must name the product."""
+    real, calls = os.fsync, []
 
-    def full(path, data):
-        calls.append(path)
+    def full(fd):
+        calls.append(fd)
         if len(calls) == 3:
-            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
-        return real(path, data)
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return real(fd)
 
-    monkeypatch.setattr(export.atomic, "_stage", full)
+    monkeypatch.setattr(os, "fsync", full)
     out = tmp_path / "new" / "deeper"
-    code, _, err = _cli(["design", str(LIGHT), "--out", str(out), "--quiet"], capsys)
-    line = assert_one_line(code, err, EXIT_FAILURE, str(calls[2]), "No space left")
-    assert ".tmp" not in line
+    code, _, err = _cli(["design", str(_two_steps(tmp_path)), "--out", str(out), "--quiet"],
+                        capsys)
+    line = assert_one_line(code, err, EXIT_FAILURE, "No space left")
+    named = re.search(rf"could not write {re.escape(str(out))}/(\S+): ", line)
+    assert named and not named.group(1).startswith(".") and ".tmp" not in line, line
+    assert len(calls) == 3
     assert not (tmp_path / "new").exists()
 
 
