@@ -185,7 +185,13 @@ def _locked(folder: Path) -> Iterator[int]:
     except OSError as exc:
         raise OSError(exc.errno, exc.strerror, str(folder)) from None
     try:
-        fcntl.flock(fd, fcntl.LOCK_EX)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+        except OSError as exc:
+            # A file system without flock (some network mounts): write unlocked, as
+            # the README says, rather than not at all.
+            if exc.errno not in (errno.ENOLCK, errno.EOPNOTSUPP, errno.EINVAL):
+                raise OSError(exc.errno, exc.strerror, str(folder)) from None
         yield fd
     finally:
         os.close(fd)  # releases the lock
