@@ -23,7 +23,7 @@ from .model import N_STATES, is_natural
 from .phased import PhasedMeshSpec, PhasedSystems, layout_for, phase_bounds, weight_parameters
 from .shape import AscentShape, DesignShape, SolverDiagnostics
 from .system import ASCENT_MESH, MeshSpec, Systems, solve
-from .validate import check_real
+from .validate import check_mesh_spec, check_real, check_sequence
 
 #: Largest volume ratio accepted (the balloon at about 5 % of its float volume
 #: has tau = 20; 1000 is far below any launch).
@@ -61,7 +61,7 @@ def solve_ascent(design: DesignShape, tau: float, *, mesh: MeshSpec = ASCENT_MES
     ConvergenceError
         The continuation could not reach tau.
     """
-    return solve_ascent_series(design, [tau], mesh=mesh)[0]
+    return solve_ascent_series(design, [check_real("tau", tau, 1.0, TAU_MAX)], mesh=mesh)[0]
 
 
 def solve_ascent_series(
@@ -90,7 +90,12 @@ def solve_ascent_series(
     """
     if not isinstance(design, DesignShape):
         raise InputError("solve_ascent needs the DesignShape returned by solve_design")
-    values = [check_real("tau", t, 1.0, TAU_MAX) for t in taus]
+    values = [check_real(f"taus[{i}]", t, 1.0, TAU_MAX)
+              for i, t in enumerate(check_sequence(taus))]
+    check_mesh_spec(mesh)
+    if progress is not None and not callable(progress):
+        raise InputError(f"progress = {progress!r} is not callable; allowed: a function of "
+                         "the number of shapes done, or None", key="progress")
     if design.weight.is_uniform:
         return _sweep(design, values, progress, mesh)
     return _resolved(design, values, progress, mesh)
@@ -284,7 +289,10 @@ class _BranchWalker:
         if tau == 1.0:
             return self._shape(self.point[:self.ns], 0.0, 1.0, 0, 0.0, start)
         target = math.log(tau)
-        while self.steps < _MAX_STEPS:
+        # The budget is per target: a sweep of m taus may take m times as many
+        # solves (one landing each) without ever stalling.
+        budget = self.steps + _MAX_STEPS
+        while self.steps < budget:
             lt = self.point[self.ns + 1]
             secant = self._secant()
             if secant is not None and lt + self.step * secant[1] >= target:

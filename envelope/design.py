@@ -16,7 +16,7 @@ from .model import BASE_VERTICAL_TENSION, N_STATES, is_natural, lam_from_sigma
 from .phased import PhaseLayout
 from .shape import DesignShape, SolverDiagnostics
 from .system import DESIGN_MESH, START_MESH, MeshSpec, Systems, solve
-from .validate import check_real
+from .validate import check_mesh_spec, check_real
 from .weight import WeightModel
 
 #: Largest Sigma accepted. The solver reaches Sigma = 4 with the default mesh;
@@ -150,8 +150,9 @@ def solve_design(sigma: float, *, mesh: MeshSpec | PhaseLayout = DESIGN_MESH,
     sigma = check_real("sigma", sigma, 0.0, SIGMA_MAX)
     if weight is not None and not weight.is_uniform:
         return solve_phased_design(sigma, weight, mesh)
-    if not isinstance(mesh, MeshSpec):
-        raise InputError("a phase layout needs caps or tapes (a weight model)")
+    if isinstance(mesh, PhaseLayout):
+        raise InputError("a phase layout needs caps or tapes (a weight model)", key="mesh")
+    check_mesh_spec(mesh)
     start = time.perf_counter()
     systems = mesh.systems()
     guess, start_iters = _start(mesh, systems, sigma)

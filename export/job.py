@@ -1,10 +1,10 @@
 """The main job: a mission file in, every design product out (``balloon design``).
 
 All products are computed and serialised in memory first; only then are the
-files written, all or nothing (:func:`export.atomic.write_files`: every file
-to a temporary file, then all renamed). A bad input or a failed solve
-therefore writes nothing, and a write that fails half-way leaves the folder
-as it was.
+files written, all or nothing (:func:`export.atomic.write_files`: folder
+locked, every file staged in full, then a journalled commit of the renames).
+A bad input or a failed solve therefore writes nothing (not even the output
+folder), and a write that fails half-way leaves the folder as it was.
 """
 
 from __future__ import annotations
@@ -20,7 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from envelope.build import EnvelopeBuild
-from envelope.errors import InputError
+from envelope.errors import BalloonError, InputError
+from envelope.limits import check_launch_altitude
 from envelope.loads import LoadTable, load_table, load_tables
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
 from envelope.stress import FilmStress, critical_figures
@@ -102,11 +103,23 @@ def check_output(out_dir: str | os.PathLike[str]) -> Path:
     return out
 
 
-def _make_folder(out: Path) -> None:
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"output folder {str(out)!r} cannot be created: {exc.strerror}") from exc
+#: Largest ascent steps x gores of one job. The USD stage holds a mesh of
+#: MESH_STATIONS x gores points for every ascent step, and it dominates time,
+#: memory and output: measured here, 500 steps x 54 gores took 31 s, 1.2 GB and
+#: wrote 0.40 GB; 16 x 1000 took 24 s, 1.2 GB, 0.25 GB; 2000 x 54 took 93 s,
+#: 3.8 GB, 1.56 GB (linear beyond). 30000 keeps a job near the first two.
+JOB_SIZE_MAX = 30_000
+
+
+def check_job_size(steps: int, gores: int, gore_key: str = "gores.count") -> None:
+    """InputError naming ``ascent.steps`` and the gore key if steps x gores > JOB_SIZE_MAX."""
+    if steps * gores > JOB_SIZE_MAX:
+        raise InputError(
+            f"ascent.steps = {steps} with {gores} gores ({gore_key}) is too large a job: "
+            f"steps x gores = {steps * gores}; allowed: at most {JOB_SIZE_MAX} (the USD "
+            f"animation holds one mesh of {MESH_STATIONS} x gores points per step), e.g. "
+            f"ascent.steps <= {max(JOB_SIZE_MAX // gores, 2)} for {gores} gores",
+            key="ascent.steps")
 
 
 def envelope_build(mission: Mission, n_gores: int | None) -> EnvelopeBuild:
@@ -224,11 +237,16 @@ def run_job(
     """
     start = time.perf_counter()
     out = check_output(out_dir)
+    # Before any solve: the ascent must be able to start there (solver range, distinct steps).
+    check_launch_altitude(mission.ascent.launch_altitude, mission.float.altitude,
+                          mission.ascent.steps)
     balloon = size_mission(mission)
-    states = ascent_states(balloon, mission.ascent_altitudes(), progress)
     gores = cut_mission_gores(mission, balloon)
     caps = cut_mission_caps(mission, balloon, gores)
     n = gores.count
+    check_job_size(mission.ascent.steps, n, "gores.film_width" if mission.gores.count is None
+                   else "gores.count")
+    states = ascent_states(balloon, mission.ascent_altitudes(), progress)
 
     # Stations graded like the collocation mesh: dense at the apex, where the
     # gas bubble sits at low altitude, and at the base.
@@ -246,7 +264,7 @@ def run_job(
     family, labels = _family(states)
 
     products: dict[str, bytes] = {
-        "summary.json": (json.dumps(summary, indent=2) + "\n").encode("utf-8"),
+        "summary.json": _strict_json(summary),
         "report.md": b"",  # filled in last: it links every other file
         **({"report.html": b""} if html else {}),
         "loads_design.csv": load_table_csv(design_table).encode("utf-8"),
@@ -281,10 +299,22 @@ def run_job(
         products["report.html"] = job_report_html(
             mission.name, products, frames, balloon, states, (design_table, *tables), gores,
             (family, labels))
-    _make_folder(out)
-    files = tuple(write_files(out, products))
+    files = tuple(write_files(out, products, create=True))
     return JobResult(mission, balloon, states, gores, summary, files,
                      time.perf_counter() - start)
+
+
+def _strict_json(obj: dict) -> bytes:
+    """``obj`` as indented JSON; BalloonError naming the key if a value is NaN or inf.
+
+    Python's json writes NaN and Infinity, which are not JSON: a reader such as
+    ``JSON.parse`` refuses the whole file. No product may hold them.
+    """
+    bad = [k for k, v in obj.items() if isinstance(v, float) and not math.isfinite(v)]
+    if bad:
+        raise BalloonError(f"summary.json would hold a non-finite {bad[0]} = {obj[bad[0]]!r}: "
+                           "the mission is outside what the model can compute; nothing written")
+    return (json.dumps(obj, indent=2, allow_nan=False) + "\n").encode("utf-8")
 
 
 def _family(states: tuple[AscentState, ...], most: int = 9) -> tuple[list, list[str]]:
