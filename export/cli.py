@@ -145,11 +145,10 @@ def _shape(args: argparse.Namespace) -> int:
 
 
 def _design(args: argparse.Namespace) -> int:
-    from .mission import example_mission
-    from .readfile import load_mission_file
+    from .mission import example_mission, load_mission
 
     # The mission is checked before the job's modules (and ezdxf, matplotlib) load.
-    mission = load_mission_file(args.mission) if args.mission else example_mission()
+    mission = load_mission(args.mission) if args.mission else example_mission()
     from .signals import held_signals
 
     with held_signals():  # usd-core's import would swallow an interrupt (see .signals)

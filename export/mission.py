@@ -14,7 +14,6 @@ unknown key at any level, a value of the wrong type or out of its range raises
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -35,14 +34,13 @@ from envelope.errors import InputError
 from gores.pattern import MAX_GORES
 
 from .mission_errors import KeySpec, first_error, key_specs, show_path
+from .readfile import parse_toml, read_mission_bytes
 
 #: Gore count policy when the file gives neither ``gores.count`` nor
 #: ``gores.film_width``: choose the count from a film roll of this width, m.
 DEFAULT_FILM_WIDTH: float = 2.6
-#: Longest mission file read, bytes (a mission is a few hundred bytes).
-MAX_FILE_BYTES: int = 1 << 20
 #: Largest number of reported ascent altitudes.
-MAX_ASCENT_STEPS: int = 10_000
+MAX_ASCENT_STEPS: int = 500
 GASES: tuple[str, ...] = tuple(atmosphere.GAS_MOLAR_MASS)
 
 
@@ -349,7 +347,7 @@ def load_mission(path: str | Path) -> Mission:
     Parameters
     ----------
     path : str or Path
-        TOML file, UTF-8, at most :data:`MAX_FILE_BYTES`.
+        TOML file, UTF-8, at most :data:`export.readfile.MISSION_MAX_BYTES`.
 
     Returns
     -------
@@ -358,32 +356,13 @@ def load_mission(path: str | Path) -> Mission:
     Raises
     ------
     InputError
-        The file is missing, unreadable, not a regular file or too large, is
-        not valid TOML (the message carries tomllib's line and column), or
-        fails :func:`parse_mission`.
+        The file is missing, unreadable, not a regular file (a FIFO or device
+        is refused before any read, so nothing blocks) or too large, is not
+        valid TOML (the message carries tomllib's line and column), or fails
+        :func:`parse_mission`.
     """
     p = Path(path)
-    where, named = repr(str(p)), show_path(str(p))
-    try:
-        with p.open("rb") as fh:
-            raw = fh.read(MAX_FILE_BYTES + 1)
-    except FileNotFoundError:
-        raise InputError(f"mission file {where} does not exist") from None
-    except OSError as exc:
-        raise InputError(f"mission file {where} cannot be read: {exc.strerror or exc}") from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise InputError(f"mission file {where} is larger than {MAX_FILE_BYTES} bytes")
-    try:
-        data = tomllib.loads(raw.decode("utf-8"))
-    except UnicodeDecodeError as exc:
-        raise InputError(f"{named}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{named}: not valid TOML: {show_path(str(exc))}") from None
-    except (ValueError, RecursionError) as exc:
-        # tomllib's own limits: integers past Python's 4300-digit conversion
-        # limit (ValueError) and tables nested too deep for the parser.
-        what = "nested too deep" if isinstance(exc, RecursionError) else show_path(str(exc))
-        raise InputError(f"{named}: not valid TOML: {what}") from None
+    data = parse_toml(read_mission_bytes(p), show_path(str(p)))
     return parse_mission(data, source=str(p), default_name=p.stem)
 
 

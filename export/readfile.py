@@ -113,19 +113,3 @@ def parse_toml(raw: bytes, source: str) -> dict[str, Any]:
         # int() refuses integer literals longer than the interpreter's digit limit.
         raise InputError(f"{source}: an integer has more than {sys.get_int_max_str_digits()} "
                          "digits; allowed: numbers a float can hold") from None
-
-
-def load_mission_file(path: str | os.PathLike[str]):
-    """:func:`export.mission.load_mission` through the bounded reader: a checked Mission.
-
-    Raises
-    ------
-    InputError
-        As :func:`read_mission_bytes`, :func:`parse_toml` and
-        :func:`export.mission.parse_mission`.
-    """
-    from .mission import parse_mission
-
-    p = Path(path)
-    data = parse_toml(read_mission_bytes(p), str(p))
-    return parse_mission(data, source=str(p), default_name=p.stem)
