@@ -8,7 +8,12 @@
 Exit status: 0 done; 1 a file could not be written (nothing is left
 half-written); 2 bad input (one line on stderr naming the value and its
 allowed range, no traceback, no files written); 3 a solver did not converge
-(its diagnostics on stderr).
+(its diagnostics on stderr); 130 interrupted (SIGINT or SIGTERM: one line,
+the output folder holds its old files or the complete new set).
+
+Only the standard library is imported at module level: the signal handlers
+are in place before the solvers (CasADi takes about half a second to import)
+are loaded, so an interrupt during the imports is handled like any other.
 """
 
 from __future__ import annotations
@@ -20,12 +25,13 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from envelope.errors import BalloonError, ConvergenceError, InputError
-from envelope.validate import check_real
-
 EXIT_FAILURE = 1
 EXIT_INPUT = 2
 EXIT_CONVERGENCE = 3
+EXIT_INTERRUPTED = 130
+
+#: Most --tau values one ``balloon shape`` solves (one sweep; 10000 take about 10 s).
+TAU_COUNT_MAX = 10000
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -46,6 +52,9 @@ def _parser() -> argparse.ArgumentParser:
     de.add_argument("mission", nargs="?", help="mission TOML file (default: built-in example)")
     de.add_argument("--out", required=True, metavar="DIR", help="output folder")
     de.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    de.add_argument("--usda", action="store_true",
+                    help="also write balloon.usda, the USD scene as text (balloon.usdc, the "
+                         "same scene as a binary crate, is always written)")
     de.add_argument("--no-html", action="store_true",
                     help="skip report.html (the report as a web page with a 3D viewer)")
     return p
@@ -53,6 +62,9 @@ def _parser() -> argparse.ArgumentParser:
 
 def _number(name: str, text: str, low: float, high: float) -> float:
     """``text`` as a number in [low, high], or an InputError naming both."""
+    from envelope.errors import InputError
+    from envelope.validate import check_real
+
     try:
         value = float(text)
     except ValueError:
@@ -82,7 +94,13 @@ def _protect_negative_numbers(argv: Sequence[str]) -> list[str]:
 
 
 def _check_plot_path(path: str) -> None:
-    folder = Path(path).expanduser().resolve().parent
+    from envelope.errors import InputError
+
+    target = Path(path).expanduser()
+    if target.is_dir():
+        raise InputError(f"--plot {path!r} is a folder; allowed: a PNG file name, e.g. "
+                         f"{str(target / 'shape.png')!r}")
+    folder = target.resolve().parent
     if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
         raise InputError(f"--plot {path!r}: folder {str(folder)!r} does not exist or is "
                          "not writable")
@@ -91,8 +109,12 @@ def _check_plot_path(path: str) -> None:
 def _shape(args: argparse.Namespace) -> int:
     from envelope.ascent import TAU_MAX, solve_ascent_series
     from envelope.design import SIGMA_MAX, solve_design
+    from envelope.errors import InputError
 
     sigma = _number("--sigma", args.sigma, 0.0, SIGMA_MAX)
+    if len(args.tau or []) > TAU_COUNT_MAX:
+        raise InputError(f"--tau: {len(args.tau)} values given; allowed: at most "
+                         f"{TAU_COUNT_MAX} values in one run")
     taus = [_number("--tau", t, 1.0, TAU_MAX) for t in args.tau or []]
     if args.plot:
         _check_plot_path(args.plot)
@@ -123,10 +145,15 @@ def _shape(args: argparse.Namespace) -> int:
 
 
 def _design(args: argparse.Namespace) -> int:
-    from .job import run_job
     from .mission import example_mission, load_mission
 
+    # The mission is checked before the job's modules (and ezdxf, matplotlib) load.
     mission = load_mission(args.mission) if args.mission else example_mission()
+    from .signals import held_signals
+
+    with held_signals():  # usd-core's import would swallow an interrupt (see .signals)
+        from .job import run_job
+
     bar = None
     progress = None
     if not args.quiet:
@@ -140,7 +167,8 @@ def _design(args: argparse.Namespace) -> int:
             bar.n = done
             bar.refresh()
     try:
-        result = run_job(mission, args.out, progress=progress, html=not args.no_html)
+        result = run_job(mission, args.out, progress=progress, html=not args.no_html,
+                         usda=args.usda)
     finally:
         if bar is not None:
             bar.close()
@@ -177,8 +205,38 @@ def summary_text(result) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``balloon`` command; returns the exit status."""
+    from .signals import check_interrupt, install, the_run_is_over
+
+    restore = install()
+    try:
+        status = _main(argv)
+        check_interrupt()  # one a library swallowed: the run was still interrupted
+        return status
+    except KeyboardInterrupt:
+        return _interrupted()
+    except RuntimeError as exc:
+        # CasADi turns an interrupt inside its solver into RuntimeError.
+        if "KeyboardInterrupt" in str(exc):
+            return _interrupted()
+        raise
+    finally:
+        # As the command (argv from sys.argv) the process exits next: a signal then
+        # must not print a traceback from the interpreter's exit. Called from Python,
+        # the caller's handlers come back.
+        if argv is None:
+            the_run_is_over()
+        else:
+            restore()
+
+
+def _main(argv: Sequence[str] | None) -> int:
     args = _parser().parse_args(_protect_negative_numbers(
         sys.argv[1:] if argv is None else argv))
+    from .environ import prepare_environment
+
+    prepare_environment()
+    from envelope.errors import BalloonError, ConvergenceError, InputError
+
     try:
         status = _shape(args) if args.command == "shape" else _design(args)
         # Flush here, inside the handlers: a closed pipe (| head) then ends
@@ -191,25 +249,40 @@ def main(argv: Sequence[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     except InputError as exc:
-        print(f"balloon: error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
+        return _say(f"balloon: error: {exc}", EXIT_INPUT)
     except ConvergenceError as exc:
         diag = ", ".join(f"{k} = {v:.3g}" if isinstance(v, float) else f"{k} = {v}"
                          for k, v in exc.diagnostics.items())
-        print(f"balloon: solver did not converge: {exc}" + (f" ({diag})" if diag else ""),
-              file=sys.stderr)
-        return EXIT_CONVERGENCE
+        return _say(f"balloon: solver did not converge: {exc}" + (f" ({diag})" if diag else ""),
+                    EXIT_CONVERGENCE)
     except BalloonError as exc:
-        print(f"balloon: error: {exc}", file=sys.stderr)
-        return EXIT_FAILURE
+        return _say(f"balloon: error: {exc}", EXIT_FAILURE)
     except OSError as exc:
         # A file that could not be written (disk full, I/O error): nothing was
         # left half-written (see export.atomic.write_files).
         where = f" {exc.filename}" if exc.filename else ""
-        print(f"balloon: error: could not write{where}: {exc.strerror or exc}", file=sys.stderr)
-        return EXIT_FAILURE
-    except KeyboardInterrupt:
-        return 130
+        return _say(f"balloon: error: could not write{where}: {exc.strerror or exc}",
+                    EXIT_FAILURE)
+
+
+def one_line(text: str) -> str:
+    """``text`` with every non-printable character escaped (``\\n``, ``\\x1b``, ...).
+
+    A newline or a terminal escape sequence in a key, a value or a path the
+    user gave must neither split the one-line message nor reach the terminal.
+    """
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in text)
+
+
+def _say(message: str, status: int) -> int:
+    """Print ``message`` as one clean line on stderr; return ``status``."""
+    print(one_line(message), file=sys.stderr)
+    return status
+
+
+def _interrupted() -> int:
+    return _say("balloon: interrupted (no file was left half-written)", EXIT_INTERRUPTED)
 
 
 if __name__ == "__main__":

@@ -1,10 +1,10 @@
 """The main job: a mission file in, every design product out (``balloon design``).
 
 All products are computed and serialised in memory first; only then are the
-files written, all or nothing (:func:`export.atomic.write_files`: every file
-to a temporary file, then all renamed). A bad input or a failed solve
-therefore writes nothing, and a write that fails half-way leaves the folder
-as it was.
+files written, all or nothing (:func:`export.atomic.write_files`: folder
+locked, every file staged in full, then a journalled commit of the renames).
+A bad input or a failed solve therefore writes nothing (not even the output
+folder), and a write that fails half-way leaves the folder as it was.
 """
 
 from __future__ import annotations
@@ -20,14 +20,18 @@ from pathlib import Path
 import numpy as np
 
 from envelope.build import EnvelopeBuild
-from envelope.errors import InputError
+from envelope.errors import BalloonError, InputError
+from envelope.limits import check_launch_altitude
 from envelope.loads import LoadTable, load_table, load_tables
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
 from envelope.stress import FilmStress, critical_figures
 from gores import GorePattern, cut_gores
+from gores.caps import cut_cap_pieces
 
 from .atomic import write_files
+from .cutlists import caps_csv_text, tapes_csv_text
 from .cutting_table import cutting_table_text
+from .drawing import DrawingInfo
 from .dxf import dxf_text
 from .html import job_report_html
 from .mesh import display_meridian, revolve
@@ -99,11 +103,23 @@ def check_output(out_dir: str | os.PathLike[str]) -> Path:
     return out
 
 
-def _make_folder(out: Path) -> None:
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"output folder {str(out)!r} cannot be created: {exc.strerror}") from exc
+#: Largest ascent steps x gores of one job. The USD stage holds a mesh of
+#: MESH_STATIONS x gores points for every ascent step, and it dominates time,
+#: memory and output: measured here, 500 steps x 54 gores took 31 s, 1.2 GB and
+#: wrote 0.40 GB; 16 x 1000 took 24 s, 1.2 GB, 0.25 GB; 2000 x 54 took 93 s,
+#: 3.8 GB, 1.56 GB (linear beyond). 30000 keeps a job near the first two.
+JOB_SIZE_MAX = 30_000
+
+
+def check_job_size(steps: int, gores: int, gore_key: str = "gores.count") -> None:
+    """InputError naming ``ascent.steps`` and the gore key if steps x gores > JOB_SIZE_MAX."""
+    if steps * gores > JOB_SIZE_MAX:
+        raise InputError(
+            f"ascent.steps = {steps} with {gores} gores ({gore_key}) is too large a job: "
+            f"steps x gores = {steps * gores}; allowed: at most {JOB_SIZE_MAX} (the USD "
+            f"animation holds one mesh of {MESH_STATIONS} x gores points per step), e.g. "
+            f"ascent.steps <= {max(JOB_SIZE_MAX // gores, 2)} for {gores} gores",
+            key="ascent.steps")
 
 
 def envelope_build(mission: Mission, n_gores: int | None) -> EnvelopeBuild:
@@ -158,12 +174,42 @@ def cut_mission_gores(mission: Mission, balloon: SizedBalloon) -> GorePattern:
                          base_fitting_radius=g.base_fitting_radius,
                          apex_fitting_radius=g.apex_fitting_radius, width=g.width,
                          station_spacing=g.station_spacing,
-                         areal_density=mission.envelope.areal_density)
+                         areal_density=mission.envelope.areal_density,
+                         apex_end_allowance=g.apex_end_allowance,
+                         base_end_allowance=g.base_end_allowance)
     except InputError as exc:
         # Name the value as the mission file does ([gores] section).
         if exc.key in type(g).model_fields:
             raise InputError(f"gores.{exc}", key=f"gores.{exc.key}") from None
         raise
+
+
+def cut_mission_caps(mission: Mission, balloon: SizedBalloon,
+                     gores: GorePattern) -> tuple[GorePattern, ...]:
+    """The cap piece patterns of a mission's caps (empty without caps)."""
+    if not mission.caps:
+        return ()
+    return cut_cap_pieces(balloon.meridian(stations=GORE_STATIONS), gores,
+                          [(c.length, c.areal_density) for c in mission.caps])
+
+
+def shop_products(mission: Mission, gores: GorePattern,
+                  caps: tuple[GorePattern, ...]) -> dict[str, bytes]:
+    """Drawings and cut lists: gore DXF/SVG, cutting table, tapes.csv, cap_k.dxf, caps.csv."""
+    info = DrawingInfo(mission.name, mission.revision, mission.envelope.film_density)
+    tapes = mission.tapes
+    out = {
+        "gore.dxf": dxf_text(gores, info).encode("utf-8"),
+        "gore.svg": svg_text(gores, info).encode("utf-8"),
+        "gore_cutting_table.csv": cutting_table_text(gores).encode("utf-8"),
+        "tapes.csv": tapes_csv_text(gores, tapes and tapes.linear_density,
+                                    tapes and tapes.strength).encode("utf-8"),
+    }
+    for k, piece in enumerate(caps, start=1):
+        out[f"cap_{k}.dxf"] = dxf_text(piece, info).encode("utf-8")
+    if caps:
+        out["caps.csv"] = caps_csv_text(caps, [c.length for c in mission.caps]).encode("utf-8")
+    return out
 
 
 def run_job(
@@ -172,6 +218,7 @@ def run_job(
     *,
     progress: Callable[[int], None] | None = None,
     html: bool = True,
+    usda: bool = False,
 ) -> JobResult:
     """Size, solve, cut, mesh and write every product of a mission into ``out_dir``.
 
@@ -184,13 +231,22 @@ def run_job(
         Called with the number of ascent shapes solved so far.
     html : bool, optional
         Also write ``report.html`` (the report as a web page with a 3D viewer).
+    usda : bool, optional
+        Also write ``balloon.usda``, the USD scene as text (``balloon.usdc``,
+        the same scene as a crate, is always written).
     """
     start = time.perf_counter()
     out = check_output(out_dir)
+    # Before any solve: the ascent must be able to start there (solver range, distinct steps).
+    check_launch_altitude(mission.ascent.launch_altitude, mission.float.altitude,
+                          mission.ascent.steps)
     balloon = size_mission(mission)
-    states = ascent_states(balloon, mission.ascent_altitudes(), progress)
     gores = cut_mission_gores(mission, balloon)
+    caps = cut_mission_caps(mission, balloon, gores)
     n = gores.count
+    check_job_size(mission.ascent.steps, n, "gores.film_width" if mission.gores.count is None
+                   else "gores.count")
+    states = ascent_states(balloon, mission.ascent_altitudes(), progress)
 
     # Stations graded like the collocation mesh: dense at the apex, where the
     # gas bubble sits at low altitude, and at the base.
@@ -208,7 +264,7 @@ def run_job(
     family, labels = _family(states)
 
     products: dict[str, bytes] = {
-        "summary.json": (json.dumps(summary, indent=2) + "\n").encode("utf-8"),
+        "summary.json": _strict_json(summary),
         "report.md": b"",  # filled in last: it links every other file
         **({"report.html": b""} if html else {}),
         "loads_design.csv": load_table_csv(design_table).encode("utf-8"),
@@ -216,12 +272,10 @@ def run_job(
         "loads.md": load_tables_markdown(design_table, tables,
                                          title=f"Load tables: {mission.name}").encode("utf-8"),
         "ascent.csv": ascent_table_csv(states).encode("utf-8"),
-        "gore.dxf": dxf_text(gores).encode("utf-8"),
-        "gore.svg": svg_text(gores).encode("utf-8"),
-        "gore_cutting_table.csv": cutting_table_text(gores).encode("utf-8"),
-        "balloon.stl": stl_bytes(mesh),
+        **shop_products(mission, gores, caps),
+        "balloon.stl": stl_bytes(mesh, mission.name),
         "balloon.glb": glb_bytes(mesh),
-        "balloon.usda": b"",  # with balloon.usdc below, from one stage
+        **({"balloon.usda": b""} if usda else {}),  # with balloon.usdc, from one stage
         "balloon.usdc": b"",
         "profiles.png": profiles_png(family, labels),
         "tendon_load.png": tendon_load_png(family, balloon.scales, n, labels),
@@ -233,19 +287,33 @@ def run_job(
                          balloon.length_scale, **fits).stress(balloon.meridian(st.shape,
                                                                                stations).s)
               for st in (AscentState(None, balloon.design, balloon), *states)]
-    products["balloon.usda"], products["balloon.usdc"] = usd_bytes(
-        design_m, n, frames, segments=n, film_stress=stress,
+    text, products["balloon.usdc"] = usd_bytes(
+        design_m, n, frames, usda=usda, segments=n, film_stress=stress,
         tape_strength=balloon.build.tape_strength, caps=[c.length for c in mission.caps])
+    if text is not None:
+        products["balloon.usda"] = text
     products["report.md"] = report_markdown(summary, states, tables,
                                             list(products)).encode("utf-8")
     if html:
         products["report.html"] = job_report_html(
             mission.name, products, frames, balloon, states, (design_table, *tables), gores,
             (family, labels))
-    _make_folder(out)
-    files = tuple(write_files(out, products))
+    files = tuple(write_files(out, products, create=True))
     return JobResult(mission, balloon, states, gores, summary, files,
                      time.perf_counter() - start)
+
+
+def _strict_json(obj: dict) -> bytes:
+    """``obj`` as indented JSON; BalloonError naming the key if a value is NaN or inf.
+
+    Python's json writes NaN and Infinity, which are not JSON: a reader such as
+    ``JSON.parse`` refuses the whole file. No product may hold them.
+    """
+    bad = [k for k, v in obj.items() if isinstance(v, float) and not math.isfinite(v)]
+    if bad:
+        raise BalloonError(f"summary.json would hold a non-finite {bad[0]} = {obj[bad[0]]!r}: "
+                           "the mission is outside what the model can compute; nothing written")
+    return (json.dumps(obj, indent=2, allow_nan=False) + "\n").encode("utf-8")
 
 
 def _family(states: tuple[AscentState, ...], most: int = 9) -> tuple[list, list[str]]:
@@ -295,6 +363,11 @@ def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentSta
         "gore_cut_width_m": gores.cut_width,
         "gore_film_area_m2": gores.total_cut_area,
         "gore_film_mass_kg": gores.film_mass,
+        "gore_edge_length_m": gores.edge_length,
+        "gore_cut_length_m": gores.cut_length,
+        "film_roll_length_m": gores.roll_length,
+        "film_waste_m2": gores.waste_area,
+        "film_waste_fraction": gores.waste_fraction,
         "apex_tendon_load_N": si.tendon_load(d.tension_apex, n),
         "base_tendon_load_N": si.tendon_load(d.tension_base, n),
         "max_tendon_load_N": worst.tendon_load_max,

@@ -4,13 +4,8 @@ Two in-process runs write into folders with different names (so no product may
 depend on where it is written) and a third run is a separate ``balloon design``
 process with another hash seed (so no product may depend on set or dict
 ordering of str keys, or on state left behind in the first process).
-Every file type is compared, binary meshes and figures included.
-
-Known exception (a bug, see test_dxf_does_not_depend_on_set_order): the DXF
-CLASSES section is written in the iteration order of a set of str (ezdxf's
-``EntityDB.dxf_types_in_use``), so gore.dxf changes with PYTHONHASHSEED
-(seeds 0 and 4 give different files); the cross-process comparison leaves the
-DXF out, and the set-order test pins the bug down in-process.
+Every file type is compared, binary meshes and figures included (the DXF's
+independence of the hash seed is also tested on its own, in test_dxf.py).
 """
 
 from __future__ import annotations
@@ -21,9 +16,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from ezdxf.entitydb import EntityDB
 
-from export.dxf import dxf_text
 from export.job import run_job
 from export.mission import load_mission
 from tests.helpers import light_mission_file, snapshot
@@ -54,8 +47,8 @@ def runs(tmp_path_factory):
     mission = load_mission(light_mission_file(tmp_path_factory.mktemp("mission"), steps=STEPS))
     first = tmp_path_factory.mktemp("a") / "first"
     second = tmp_path_factory.mktemp("b") / "second-run" / "deeper"
-    result = run_job(mission, first)
-    run_job(mission, second)
+    result = run_job(mission, first, usda=True)  # the text form too, to compare it
+    run_job(mission, second, usda=True)
     return result, snapshot(first), snapshot(second)
 
 
@@ -83,21 +76,10 @@ def test_separate_process_with_another_hash_seed(runs, tmp_path):
     out = tmp_path / "third"
     env = {**os.environ, "PYTHONHASHSEED": "4242"}
     proc = subprocess.run([sys.executable, "-m", "export.cli", "design", str(mission), "--out",
-                           str(out), "--quiet"], capture_output=True, text=True, env=env,
+                           str(out), "--quiet", "--usda"], capture_output=True, text=True, env=env,
                           cwd=tmp_path, timeout=300)
     assert proc.returncode == 0, proc.stderr
     three = snapshot(out)
     assert sorted(three) == sorted(one)
     assert not _differences(one, three, sorted(one))
 
-
-def test_dxf_does_not_depend_on_set_order(runs, monkeypatch):
-    result, one, _ = runs
-    real = EntityDB.dxf_types_in_use
-    texts = []
-    for reverse in (False, True):
-        monkeypatch.setattr(EntityDB, "dxf_types_in_use",
-                            lambda self, r=reverse: sorted(real(self), reverse=r))
-        texts.append(dxf_text(result.gores))
-    assert len(texts[0]) == len(one["gore.dxf"].decode("utf-8"))
-    assert texts[0] == texts[1]

@@ -68,7 +68,7 @@ def test_critical_figures_are_the_extremes_of_the_tables(job):
 
 def test_usd_has_the_stress_primvars_and_cap_subsets(job):
     out = job.files[0].parent
-    stage = Usd.Stage.Open(str(out / "balloon.usda"))
+    stage = Usd.Stage.Open(str(out / "balloon.usdc"))
     assert validate_stage(stage) == []
     mesh = UsdGeom.Mesh(stage.GetPrimAtPath("/Balloon/Envelope"))
     pv = UsdGeom.PrimvarsAPI(mesh)
