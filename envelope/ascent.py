@@ -16,6 +16,7 @@ import time
 from collections.abc import Callable, Sequence
 
 import numpy as np
+from scipy.interpolate import BarycentricInterpolator
 
 from .collocation import CollocationMesh
 from .errors import ConvergenceError, InputError
@@ -144,8 +145,13 @@ def _resolved(design: DesignShape, values: list[float], progress: Callable[[int]
         f"{finer[-1].intervals} intervals", force_balance=worst)
 
 
-class _BranchWalker:
-    """Walks the ascent branch of one design shape toward growing tau."""
+class _AscentSystems:
+    """The ascent equations of one design shape: its mesh, parameters and solves.
+
+    Builds the Newton solves of a continuation step and of a fixed tau, each
+    checked for a natural meridian, and the :class:`AscentShape` of a solution.
+    A branch point is ``[states..., a, ln tau]``.
+    """
 
     def __init__(self, design: DesignShape, mesh: MeshSpec) -> None:
         self.design = design
@@ -166,178 +172,233 @@ class _BranchWalker:
         # r_d at every column; its Gauss columns enter the equations.
         self.design_radius = x0[2]
         self.r_d = x0[2, m.gauss_columns()]
-        # Current branch point [states..., a, ln tau] and the last few before it,
-        # each with its arclength coordinate in the scaled plane (a/l, ln tau).
-        self.point = np.concatenate((x0.T.ravel(), [0.0, 0.0]))
-        self.history: list[tuple[float, np.ndarray]] = [(0.0, self.point)]
-        self.step = _FIRST_STEP
-        self.steps = 0
-        # The last Newton solve, for the diagnostics of a failure.
-        self.last: NewtonResult | None = None
+        self.start_point = np.concatenate((x0.T.ravel(), [0.0, 0.0]))
 
-    # -- geometry of the continuation plane ----------------------------------
-    def _plane(self, w: np.ndarray) -> np.ndarray:
+    def plane(self, w: np.ndarray) -> np.ndarray:
+        """A branch point in the continuation plane (a/l, ln tau)."""
         return np.array([w[self.ns] / self.design.length, w[self.ns + 1]])
 
-    def _secant(self) -> np.ndarray | None:
+    def _physical(self, result: NewtonResult) -> NewtonResult:
+        return result.accepted_if(_is_physical(result.x[:self.ns].reshape(-1, N_STATES).T))
+
+    def arclength_step(self, point: np.ndarray, tangent: np.ndarray, step: float,
+                       guess: np.ndarray) -> NewtonResult:
+        """Newton on the step of length ``step`` from ``point`` along the unit ``tangent``."""
+        length = self.design.length
+        params = np.concatenate((
+            [self.design.lam, length], self.r_d, self.weight_params, point[self.ns:],
+            [tangent[0] / length, tangent[1]], [step]))
+        return self._physical(solve(self.systems.arclength, self.systems.arclength_residual,
+                                    guess, params, tol=1e-6))
+
+    def fixed_tau(self, log_tau: float, guess: np.ndarray) -> NewtonResult:
+        """Newton at fixed tau from the branch point ``guess``; x is ``[states..., a]``."""
+        params = np.concatenate(([self.design.lam, log_tau, self.design.length], self.r_d,
+                                 self.weight_params))
+        v = np.concatenate((guess[:self.ns], [guess[self.ns]]))
+        return self._physical(solve(self.systems.ascent, self.systems.ascent_residual, v,
+                                    params))
+
+    def shape(self, states: np.ndarray, a: float, tau: float, result: NewtonResult,
+              steps: int, seconds: float) -> AscentShape:
+        """The shape of a solution, its diagnostics from the solve ``result``."""
+        x = states.reshape(-1, N_STATES).T
+        diag = SolverDiagnostics.of(result, "collocation-continuation",
+                                    continuation_steps=steps, seconds=seconds)
+        return AscentShape.converged(
+            diag, sigma=self.design.sigma, tau=tau, a=float(a), length=self.design.length,
+            mesh_spec=self.mesh_spec, states=x, design_radius=self.design_radius,
+            weight=self.design.weight)
+
+
+class _BranchHistory:
+    """The last (up to three) branch points and their arclength in the plane (a/l, ln tau).
+
+    Predicts the branch by the polynomial (up to quadratic) through them in
+    the arclength ``arc``.
+    """
+
+    def __init__(self, plane: Callable[[np.ndarray], np.ndarray], point: np.ndarray,
+                 log_tau_index: int) -> None:
+        self._plane = plane
+        self._lt = log_tau_index
+        self.points: list[tuple[float, np.ndarray]] = [(0.0, point)]
+
+    @property
+    def point(self) -> np.ndarray:
+        """The current (last accepted) branch point."""
+        return self.points[-1][1]
+
+    @property
+    def started(self) -> bool:
+        """True once a step has left the design point (a secant exists)."""
+        return len(self.points) >= 2
+
+    def secant(self) -> np.ndarray | None:
         """Unit secant (da/l, d ln tau) of the last step, or None before the first."""
-        if len(self.history) < 2:
+        if not self.started:
             return None
-        d = self._plane(self.history[-1][1]) - self._plane(self.history[-2][1])
+        d = self._plane(self.points[-1][1]) - self._plane(self.points[-2][1])
         return d / np.hypot(*d)
 
-    def _weights(self, sigma: float) -> list[float]:
-        """Lagrange weights of the last (up to three) points at arclength ``sigma``."""
-        knots = [si for si, _ in self.history[-3:]]
-        out = []
-        for i, si in enumerate(knots):
-            c = 1.0
-            for j, sj in enumerate(knots):
-                if j != i:
-                    c *= (sigma - sj) / (si - sj)
-            out.append(c)
-        return out
+    def accept(self, new: np.ndarray) -> None:
+        ds = float(np.hypot(*(self._plane(new) - self._plane(self.point))))
+        self.points = self.points[-2:] + [(self.points[-1][0] + ds, new)]
 
-    def _extrapolate(self, sigma: float) -> np.ndarray:
-        """Polynomial (up to quadratic) through the last points, at arclength ``sigma``."""
-        pts = [w for _, w in self.history[-3:]]
-        weights = self._weights(sigma)
-        out = weights[0] * pts[0]
-        for c, w in zip(weights[1:], pts[1:], strict=True):
-            out = out + c * w
-        return out
+    def rewind(self) -> None:
+        """Drop the current point and go back to the one before it."""
+        if len(self.points) > 1:
+            self.points.pop()
 
-    def _predict(self, ds: float) -> np.ndarray:
-        if len(self.history) < 2:
-            # Off the design point, the branch leaves toward negative a.
-            guess = self.point.copy()
-            guess[self.ns] -= ds * self.design.length
-            return guess
-        return self._extrapolate(self.history[-1][0] + ds)
+    def at(self, arc: float) -> np.ndarray:
+        """The polynomial through the points, at arclength ``arc``."""
+        knots = np.array([a for a, _ in self.points])
+        return BarycentricInterpolator(knots, np.array([w for _, w in self.points]))(arc)
 
-    def _predict_at(self, log_tau: float) -> np.ndarray:
-        """Predicted branch point where ln tau equals ``log_tau``."""
-        s0, w0 = self.history[-1]
-        s1, w1 = self.history[-2]
-        lt = self.ns + 1
-        sigma = s0 + (log_tau - w0[lt]) * (s0 - s1) / (w0[lt] - w1[lt])
-        if len(self.history) >= 3:
-            # Newton on the quadratic ln tau(sigma) through the last three
+    def ahead(self, ds: float) -> np.ndarray:
+        """The prediction ``ds`` ahead of the current point (needs a secant)."""
+        return self.at(self.points[-1][0] + ds)
+
+    def where(self, log_tau: float) -> np.ndarray:
+        """The predicted branch point where ln tau equals ``log_tau``."""
+        lt = self._lt
+        (s0, w0), (s1, w1) = self.points[-1], self.points[-2]
+        arc = s0 + (log_tau - w0[lt]) * (s0 - s1) / (w0[lt] - w1[lt])
+        if len(self.points) >= 3:
+            # Newton on the quadratic ln tau(arc) through the last three
             # points (Newton's divided differences, in floats), from the secant.
-            (x0, p0), (x1, p1), (x2, p2) = self.history[-3:]
+            (x0, p0), (x1, p1), (x2, p2) = self.points[-3:]
             y0, y1, y2 = p0[lt], p1[lt], p2[lt]
             d01, d12 = (y1 - y0) / (x1 - x0), (y2 - y1) / (x2 - x1)
             d012 = (d12 - d01) / (x2 - x0)
             for _ in range(8):
-                f = y0 + (sigma - x0) * (d01 + (sigma - x1) * d012) - log_tau
-                df = d01 + (2.0 * sigma - x0 - x1) * d012
+                f = y0 + (arc - x0) * (d01 + (arc - x1) * d012) - log_tau
+                df = d01 + (2.0 * arc - x0 - x1) * d012
                 if df <= 0:
                     break
-                sigma -= f / df
-                if abs(f / df) < 1e-12 * max(1.0, abs(sigma)):
+                arc -= f / df
+                if abs(f / df) < 1e-12 * max(1.0, abs(arc)):
                     break
-        return self._extrapolate(sigma)
+        return self.at(arc)
 
-    def _rewind(self) -> None:
-        """Drop the current point and go back to the one before it."""
-        if len(self.history) > 1:
-            self.history.pop()
-            self.point = self.history[-1][1]
 
-    def _accept(self, new: np.ndarray) -> None:
-        ds = float(np.hypot(*(self._plane(new) - self._plane(self.point))))
-        self.history = self.history[-2:] + [(self.history[-1][0] + ds, new)]
-        self.point = new
+class _StepControl:
+    """The continuation step length in the plane (a/l, ln tau).
 
-    # -- solves ----------------------------------------------------------------
-    def _arclength_step(self) -> bool:
-        secant = self._secant()
-        tangent = np.array([-1.0, 0.0]) if secant is None else secant
-        params = np.concatenate((
-            [self.design.lam, self.design.length], self.r_d, self.weight_params,
-            self.point[self.ns:],
-            [tangent[0] / self.design.length, tangent[1]], [self.step]))
-        result = solve(self.systems.arclength, self.systems.arclength_residual,
-                       self._predict(self.step), params, tol=1e-6)
+    It starts at 0.01, doubles after a step that took at most 4 Newton
+    iterations, grows 1.2x after 5, shrinks 0.7x after more, and is halved
+    after a failure; never above 2.
+    """
+
+    def __init__(self) -> None:
+        self.step = _FIRST_STEP
+
+    def succeeded(self, iterations: int) -> None:
+        factor = _GROW if iterations <= 4 else 1.2 if iterations <= 5 else 0.7
+        self.step = min(self.step * factor, _MAX_STEP)
+
+    def failed(self) -> None:
+        self.step *= 0.5
+
+    def exhausted(self) -> bool:
+        return self.step < _MIN_STEP
+
+    def closer(self, distance_in_log_tau: float, slope: float) -> None:
+        """Half the step that would reach ``distance_in_log_tau`` along a secant of ``slope``."""
+        self.step = 0.5 * max(distance_in_log_tau / max(slope, 1e-12), _MIN_STEP)
+
+
+class _BranchWalker:
+    """Walks the ascent branch of one design shape toward growing tau.
+
+    The pieces: :class:`_AscentSystems` solves and builds the shapes,
+    :class:`_BranchHistory` predicts, :class:`_StepControl` sizes the steps;
+    the walker decides when to step and when to land on a requested tau.
+    """
+
+    def __init__(self, design: DesignShape, mesh: MeshSpec) -> None:
+        self.design = design
+        self.problem = _AscentSystems(design, mesh)
+        self.ns = self.problem.ns
+        self.history = _BranchHistory(self.problem.plane, self.problem.start_point, self.ns + 1)
+        self.control = _StepControl()
+        self.steps = 0
+        # The last Newton solve, for the diagnostics of a failure.
+        self.last: NewtonResult | None = None
+
+    @property
+    def point(self) -> np.ndarray:
+        return self.history.point
+
+    def _solved(self, result: NewtonResult) -> NewtonResult:
         self.steps += 1
-        sol = result.x
-        result = result.accepted_if(_is_physical(sol[:self.ns].reshape(-1, N_STATES).T))
-        # Only move forward in tau once past the first step: the branch is a graph over ln tau.
-        result = result.accepted_if(
-            secant is None or sol[self.ns + 1] > self.point[self.ns + 1] - 1e-12, BACKWARD)
         self.last = result
-        ok = result.success
-        if ok:
-            self._accept(sol)
-            iters = result.nit
-            factor = _GROW if iters <= 4 else 1.2 if iters <= 5 else 0.7
-            self.step = min(self.step * factor, _MAX_STEP)
-        else:
-            self.step *= 0.5
-        return ok
+        return result
 
-    def _fixed_tau(self, log_tau: float) -> NewtonResult:
-        """Newton at fixed tau from the branch's prediction there."""
-        guess = self._predict_at(log_tau)
-        params = np.concatenate(([self.design.lam, log_tau, self.design.length], self.r_d,
-                                 self.weight_params))
-        v = np.concatenate((guess[:self.ns], [guess[self.ns]]))
-        result = solve(self.systems.ascent, self.systems.ascent_residual, v, params)
-        self.steps += 1
-        self.last = result.accepted_if(_is_physical(result.x[:self.ns].reshape(-1, N_STATES).T))
-        return self.last
+    def _step(self) -> bool:
+        """One pseudo-arclength step from the current point; True if it was accepted."""
+        secant = self.history.secant()
+        step = self.control.step
+        if secant is None:
+            # Off the design point, the branch leaves toward negative a.
+            tangent = np.array([-1.0, 0.0])
+            guess = self.point.copy()
+            guess[self.ns] -= step * self.design.length
+        else:
+            tangent, guess = secant, self.history.ahead(step)
+        result = self.problem.arclength_step(self.point, tangent, step, guess)
+        # Only move forward in tau once past the first step: the branch is a graph over ln tau.
+        result = self._solved(result.accepted_if(
+            secant is None or result.x[self.ns + 1] > self.point[self.ns + 1] - 1e-12, BACKWARD))
+        if result.success:
+            self.history.accept(result.x)
+            self.control.succeeded(result.nit)
+        else:
+            self.control.failed()
+        return result.success
 
     def reach(self, tau: float) -> AscentShape:
         """Walk on to ``tau`` (not below the current point) and solve there."""
         start = time.perf_counter()
         if tau == 1.0:
-            return self._shape(self.point[:self.ns], 0.0, 1.0, self.start_result, start)
+            return self.problem.shape(self.point[:self.ns], 0.0, 1.0, self.problem.start_result,
+                                      self.steps, time.perf_counter() - start)
         target = math.log(tau)
         # The budget is per target: a sweep of m taus may take m times as many
         # solves (one landing each) without ever stalling.
         budget = self.steps + _MAX_STEPS
         while self.steps < budget:
             lt = self.point[self.ns + 1]
-            secant = self._secant()
-            if secant is not None and lt + self.step * secant[1] >= target:
+            secant = self.history.secant()
+            if secant is not None and lt + self.control.step * secant[1] >= target:
                 # The target lies within the next step, or already behind the
                 # current point (a step may overshoot): the secant through the
                 # last two points predicts it, by extrapolation or interpolation.
-                result = self._fixed_tau(target)
+                result = self._solved(self.problem.fixed_tau(target, self.history.where(target)))
                 if result.success:
                     sol = result.x
                     if target > lt:
-                        self._accept(np.concatenate((sol, [target])))
-                    return self._shape(sol[:self.ns], sol[self.ns], tau, result, start)
+                        self.history.accept(np.concatenate((sol, [target])))
+                    return self.problem.shape(sol[:self.ns], sol[self.ns], tau, result,
+                                              self.steps, time.perf_counter() - start)
                 if target <= lt:
                     # The last step jumped too far past the target to land on it
                     # from there: step back to the point before and walk closer.
-                    self._rewind()
+                    self.history.rewind()
                     lt = self.point[self.ns + 1]
-                    secant = self._secant()
+                    secant = self.history.secant()
                     if secant is None:
-                        self.step *= 0.25
+                        self.control.step *= 0.25
                         continue
                 # Too far for one Newton solve: shorten the step and walk closer.
-                self.step = 0.5 * max((target - lt) / max(secant[1], 1e-12), _MIN_STEP)
-            if not self._arclength_step() and self.step < _MIN_STEP:
+                self.control.closer(target - lt, secant[1])
+            if not self._step() and self.control.exhausted():
                 break
         raise ConvergenceError(
             f"ascent shape for sigma = {self.design.sigma:g}, tau = {tau:g} did not converge: "
             f"continuation stalled at tau = {math.exp(self.point[self.ns + 1]):.6g}",
-            self.last, continuation_steps=self.steps, step=self.step,
+            self.last, continuation_steps=self.steps, step=self.control.step,
             reached_tau=math.exp(self.point[self.ns + 1]), a=float(self.point[self.ns]))
-
-    def _shape(self, states: np.ndarray, a: float, tau: float, result: NewtonResult,
-               start: float) -> AscentShape:
-        x = states.reshape(-1, N_STATES).T
-        diag = SolverDiagnostics.of(result, "collocation-continuation",
-                                    continuation_steps=self.steps,
-                                    seconds=time.perf_counter() - start)
-        return AscentShape.converged(
-            diag, sigma=self.design.sigma, tau=tau, a=float(a), length=self.design.length,
-            mesh_spec=self.mesh_spec, states=x, design_radius=self.design_radius,
-            weight=self.design.weight)
 
 
 def _design_on(design: DesignShape, systems: Systems | PhasedSystems, mesh: CollocationMesh,

@@ -267,14 +267,22 @@ def _max_on_polynomial(shape: Shape, s_table: np.ndarray, q_table: np.ndarray) -
         float, float]:
     """Largest Q along the meridian and its arc length (nondimensional).
 
-    The better of the table's stations and the maximum on the solution
-    polynomial (:meth:`Shape.row_maximum`).
+    The maximum on the solution polynomial (:meth:`Shape.row_maximum`) unless
+    the table's best station is as high to the solve's tolerance: Q is flat
+    toward the apex (``dQ/ds = Lam*r*cos(theta)`` vanishes with r), where the
+    last interval's polynomial may rise above the stored apex value by the
+    continuity residual a few millimetres before the apex.
     """
     t_best, q_best = shape.row_maximum(1)
-    cand_s = [float(s_table[np.argmax(q_table)]), t_best * shape.length]
-    cand_q = [float(np.max(q_table)), q_best]
-    k = int(np.argmax(cand_q))
-    return cand_q[k], cand_s[k]
+    i = int(np.argmax(q_table))
+    if q_best - float(q_table[i]) <= _SAME_MAXIMUM * abs(q_best):
+        return float(q_table[i]), float(s_table[i])
+    return q_best, t_best * shape.length
+
+
+#: Relative difference below which the table's largest Q is the maximum: far
+#: above rounding (the apex bump is 3e-16), far below any real rise between stations.
+_SAME_MAXIMUM = 1e-12
 
 
 def load_table(
