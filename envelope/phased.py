@@ -18,22 +18,14 @@ parameters, so one compiled system serves every cap length and weight.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property, lru_cache
+from functools import lru_cache
 
 import casadi as ca
 import numpy as np
 
 from .collocation import CollocationMesh
-from .model import N_STATES, shape_rhs
-from .system import (
-    NEWTON_MAX_ITER,
-    PATH_ABSTOL,
-    PATH_MAX_ITER,
-    STEP_MAX_ITER,
-    MeshSpec,
-    _boundary_residual,
-    _newton,
-)
+from .model import shape_rhs
+from .system import MeshSpec, SystemSet
 from .weight import WeightModel
 
 #: Fewest intervals in any phase: a cap phase is a smooth piece like any other.
@@ -194,7 +186,7 @@ def _residual(layout: PhaseLayout, x: ca.SX, lengths: list[ca.SX], lam: ca.SX, t
     return res
 
 
-class PhasedSystems:
+class PhasedSystems(SystemSet):
     """Design, ascent and arclength systems of a phase layout (as :class:`Systems`).
 
     Parameters end with the weight parameters ``[kappa, c_1..c_P, ratio_0..ratio_P]``
@@ -220,77 +212,15 @@ class PhasedSystems:
         out += [edges[p] - edges[p + 1] for p in range(n - 1)]
         return out + [edges[n - 1]]
 
-    @property
-    def design(self) -> ca.Function:
-        return self._design[0]
-
-    @property
-    def design_residual(self) -> ca.Function:
-        return self._design[1]
-
-    @property
-    def ascent(self) -> ca.Function:
-        return self._ascent[0]
-
-    @property
-    def ascent_residual(self) -> ca.Function:
-        return self._ascent[1]
-
-    @property
-    def arclength(self) -> ca.Function:
-        return self._arclength[0]
-
-    @property
-    def arclength_residual(self) -> ca.Function:
-        return self._arclength[1]
-
-    @cached_property
-    def _design(self) -> tuple[ca.Function, ca.Function]:
-        ns, g = N_STATES * self.mesh.n_points, list(self.mesh.gauss_columns())
-        lam = ca.SX.sym("lam")
+    def _extra(self) -> tuple[ca.SX, tuple[ca.SX, ca.SX, ca.SX]]:
         wp, kappa, edges, ratios = self._weight_symbols()
-        u = ca.SX.sym("u", ns + 1)
-        x = ca.reshape(u[:ns], N_STATES, self.mesh.n_points)
-        res = ca.vertcat(*_residual(self.layout, x, self._lengths(u[ns], edges), lam, 1.0, 0.0,
-                                    x[2, g], ratios, kappa), *_boundary_residual(x))
-        p = ca.vertcat(lam, wp)
-        return (_newton("design", u, p, res, NEWTON_MAX_ITER),
-                ca.Function("design_res", [u, p], [ca.norm_inf(res)]))
+        return wp, (kappa, edges, ratios)
 
-    def _ascent_symbols(self):
-        return (ca.SX.sym("lam"), ca.SX.sym("l"), ca.SX.sym("log_tau"),
-                ca.SX.sym("r_d", 1, len(self.mesh.gauss_columns())))
-
-    @cached_property
-    def _ascent(self) -> tuple[ca.Function, ca.Function]:
-        lam, length, log_tau, r_d = self._ascent_symbols()
-        wp, kappa, edges, ratios = self._weight_symbols()
-        ns = N_STATES * self.mesh.n_points
-        v = ca.SX.sym("v", ns + 1)
-        x = ca.reshape(v[:ns], N_STATES, self.mesh.n_points)
-        res = ca.vertcat(*_residual(self.layout, x, self._lengths(length, edges), lam,
-                                    ca.exp(log_tau), v[ns], r_d, ratios, kappa),
-                         *_boundary_residual(x))
-        p = ca.vertcat(lam, log_tau, length, r_d.T, wp)
-        return (_newton("ascent", v, p, res, STEP_MAX_ITER),
-                ca.Function("ascent_res", [v, p], [ca.norm_inf(res)]))
-
-    @cached_property
-    def _arclength(self) -> tuple[ca.Function, ca.Function]:
-        lam, length, _, r_d = self._ascent_symbols()
-        wp, kappa, edges, ratios = self._weight_symbols()
-        ns = N_STATES * self.mesh.n_points
-        w = ca.SX.sym("w", ns + 2)
-        x = ca.reshape(w[:ns], N_STATES, self.mesh.n_points)
-        a, log_tau = w[ns], w[ns + 1]
-        prev, tangent, step = ca.SX.sym("prev", 2), ca.SX.sym("tangent", 2), ca.SX.sym("step")
-        arc_eq = tangent[0] * (a - prev[0]) + tangent[1] * (log_tau - prev[1]) - step
-        res = ca.vertcat(*_residual(self.layout, x, self._lengths(length, edges), lam,
-                                    ca.exp(log_tau), a, r_d, ratios, kappa),
-                         *_boundary_residual(x), arc_eq)
-        p = ca.vertcat(lam, length, r_d.T, wp, prev, tangent, step)
-        return (_newton("arclength", w, p, res, PATH_MAX_ITER, PATH_ABSTOL),
-                ca.Function("arc_res", [w, p], [ca.norm_inf(res)]))
+    def _equations(self, x: ca.SX, length: ca.SX, lam: ca.SX, tau: ca.SX, a: ca.SX,
+                   r_d: ca.SX, extra: tuple[ca.SX, ca.SX, ca.SX]) -> list[ca.SX]:
+        kappa, edges, ratios = extra
+        return _residual(self.layout, x, self._lengths(length, edges), lam, tau, a, r_d,
+                         ratios, kappa)
 
 
 @lru_cache(maxsize=8)

@@ -28,6 +28,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import cached_property, lru_cache
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -92,7 +93,93 @@ def _newton(name: str, unknowns: ca.SX, params: ca.SX, residual: ca.SX,
     })
 
 
-class Systems:
+def _built(system: str, which: int) -> property:
+    """The Newton solver (0) or the residual check (1) of ``system``, built on first use."""
+    return property(lambda self: getattr(self, system)[which])
+
+
+class SystemSet:
+    """The design, ascent and arclength systems of a mesh: Newton solvers and residual checks.
+
+    Each is built on first use. A subclass gives the collocation equations
+    (:meth:`_equations`) and any extra parameters (:meth:`_extra`), which end
+    every system's parameter vector; without them the parameters are: design
+    ``[lam]``, ascent ``[lam, ln tau, l, r_d]``, arclength ``[lam, l, r_d,
+    prev, tangent, step]``, with the extra ones after ``r_d`` (after ``lam``
+    for the design).
+    """
+
+    mesh: CollocationMesh
+
+    design = _built("_design", 0)
+    design_residual = _built("_design", 1)
+    ascent = _built("_ascent", 0)
+    ascent_residual = _built("_ascent", 1)
+    arclength = _built("_arclength", 0)
+    arclength_residual = _built("_arclength", 1)
+
+    def _extra(self) -> tuple[ca.SX, Any]:
+        """The extra parameters (a column, possibly empty) and what the equations take of them."""
+        return ca.SX(0, 1), None
+
+    def _equations(self, x: ca.SX, length: ca.SX, lam: ca.SX, tau: ca.SX, a: ca.SX,
+                   r_d: ca.SX, extra: Any) -> list[ca.SX]:
+        raise NotImplementedError
+
+    # The residual checks return max |residual| only: converting a full
+    # residual vector back to numpy would cost more than evaluating it.
+    @cached_property
+    def _design(self) -> tuple[ca.Function, ca.Function]:
+        # r_d is r itself, tau = 1, a = 0, the length is unknown.
+        ns, g = N_STATES * self.mesh.n_points, list(self.mesh.gauss_columns())
+        lam = ca.SX.sym("lam")
+        wp, extra = self._extra()
+        u = ca.SX.sym("u", ns + 1)
+        x = ca.reshape(u[:ns], N_STATES, self.mesh.n_points)
+        res = ca.vertcat(*self._equations(x, u[ns], lam, 1.0, 0.0, x[2, g], extra),
+                         *_boundary_residual(x))
+        p = ca.vertcat(lam, wp)
+        return (_newton("design", u, p, res, NEWTON_MAX_ITER),
+                ca.Function("design_res", [u, p], [ca.norm_inf(res)]))
+
+    @cached_property
+    def _ascent(self) -> tuple[ca.Function, ca.Function]:
+        # At a given tau; the length and r_d are those of the design.
+        lam, length, log_tau, r_d = self._ascent_parameters()
+        wp, extra = self._extra()
+        ns = N_STATES * self.mesh.n_points
+        v = ca.SX.sym("v", ns + 1)
+        x = ca.reshape(v[:ns], N_STATES, self.mesh.n_points)
+        res = ca.vertcat(*self._equations(x, length, lam, ca.exp(log_tau), v[ns], r_d, extra),
+                         *_boundary_residual(x))
+        p = ca.vertcat(lam, log_tau, length, r_d.T, wp)
+        return (_newton("ascent", v, p, res, STEP_MAX_ITER),
+                ca.Function("ascent_res", [v, p], [ca.norm_inf(res)]))
+
+    @cached_property
+    def _arclength(self) -> tuple[ca.Function, ca.Function]:
+        # Pseudo-arclength in the plane (a, ln tau): ln tau is an unknown too.
+        lam, length, _, r_d = self._ascent_parameters()
+        wp, extra = self._extra()
+        ns = N_STATES * self.mesh.n_points
+        w = ca.SX.sym("w", ns + 2)
+        x = ca.reshape(w[:ns], N_STATES, self.mesh.n_points)
+        a, log_tau = w[ns], w[ns + 1]
+        prev, tangent, step = ca.SX.sym("prev", 2), ca.SX.sym("tangent", 2), ca.SX.sym("step")
+        arc_eq = tangent[0] * (a - prev[0]) + tangent[1] * (log_tau - prev[1]) - step
+        res = ca.vertcat(*self._equations(x, length, lam, ca.exp(log_tau), a, r_d, extra),
+                         *_boundary_residual(x), arc_eq)
+        p = ca.vertcat(lam, length, r_d.T, wp, prev, tangent, step)
+        return (_newton("arclength", w, p, res, PATH_MAX_ITER, PATH_ABSTOL),
+                ca.Function("arc_res", [w, p], [ca.norm_inf(res)]))
+
+    def _ascent_parameters(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+        """Symbols Lam, l, ln tau and r_d (a row at the Gauss columns)."""
+        return (ca.SX.sym("lam"), ca.SX.sym("l"), ca.SX.sym("log_tau"),
+                ca.SX.sym("r_d", 1, len(self.mesh.gauss_columns())))
+
+
+class Systems(SystemSet):
     """The residual functions and Newton solvers of one mesh, each built on first use.
 
     A start or design mesh only ever needs the design system; building the
@@ -103,79 +190,9 @@ class Systems:
         self.spec = spec
         self.mesh = spec.mesh()
 
-    @property
-    def design(self) -> ca.Function:
-        return self._design[0]
-
-    @property
-    def design_residual(self) -> ca.Function:
-        return self._design[1]
-
-    @property
-    def ascent(self) -> ca.Function:
-        return self._ascent[0]
-
-    @property
-    def ascent_residual(self) -> ca.Function:
-        return self._ascent[1]
-
-    @property
-    def arclength(self) -> ca.Function:
-        return self._arclength[0]
-
-    @property
-    def arclength_residual(self) -> ca.Function:
-        return self._arclength[1]
-
-    # The residual checks return max |residual| only: converting a full
-    # residual vector back to numpy would cost more than evaluating it.
-    @cached_property
-    def _design(self) -> tuple[ca.Function, ca.Function]:
-        # r_d is r itself, tau = 1, a = 0, the length is unknown.
-        ns, g = N_STATES * self.mesh.n_points, list(self.mesh.gauss_columns())
-        lam = ca.SX.sym("lam")
-        u = ca.SX.sym("u", ns + 1)
-        x = ca.reshape(u[:ns], N_STATES, self.mesh.n_points)
-        res = ca.vertcat(*_collocation_residual(self.mesh, x, u[ns], lam, 1.0, 0.0, x[2, g]),
-                         *_boundary_residual(x))
-        return (_newton("design", u, lam, res, NEWTON_MAX_ITER),
-                ca.Function("design_res", [u, lam], [ca.norm_inf(res)]))
-
-    @cached_property
-    def _ascent(self) -> tuple[ca.Function, ca.Function]:
-        # At a given tau; the length and r_d are those of the design.
-        lam, length, log_tau, r_d = self._ascent_parameters()
-        ns = N_STATES * self.mesh.n_points
-        v = ca.SX.sym("v", ns + 1)
-        x = ca.reshape(v[:ns], N_STATES, self.mesh.n_points)
-        res = ca.vertcat(
-            *_collocation_residual(self.mesh, x, length, lam, ca.exp(log_tau), v[ns], r_d),
-            *_boundary_residual(x))
-        p = ca.vertcat(lam, log_tau, length, r_d.T)
-        return (_newton("ascent", v, p, res, STEP_MAX_ITER),
-                ca.Function("ascent_res", [v, p], [ca.norm_inf(res)]))
-
-    @cached_property
-    def _arclength(self) -> tuple[ca.Function, ca.Function]:
-        # Pseudo-arclength in the plane (a, ln tau): ln tau is an unknown too.
-        lam, length, _, r_d = self._ascent_parameters()
-        ns = N_STATES * self.mesh.n_points
-        w = ca.SX.sym("w", ns + 2)
-        x = ca.reshape(w[:ns], N_STATES, self.mesh.n_points)
-        a, log_tau = w[ns], w[ns + 1]
-        prev, tangent, step = ca.SX.sym("prev", 2), ca.SX.sym("tangent", 2), ca.SX.sym("step")
-        arc_eq = tangent[0] * (a - prev[0]) + tangent[1] * (log_tau - prev[1]) - step
-        res = ca.vertcat(
-            *_collocation_residual(self.mesh, x, length, lam, ca.exp(log_tau), a, r_d),
-            *_boundary_residual(x), arc_eq)
-        p = ca.vertcat(lam, length, r_d.T, prev, tangent, step)
-        return (_newton("arclength", w, p, res, PATH_MAX_ITER, PATH_ABSTOL),
-                ca.Function("arc_res", [w, p], [ca.norm_inf(res)]))
-
-    def _ascent_parameters(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
-        """Symbols Lam, l, ln tau and r_d (a row at the Gauss columns)."""
-        return (ca.SX.sym("lam"), ca.SX.sym("l"), ca.SX.sym("log_tau"),
-                ca.SX.sym("r_d", 1, len(self.mesh.gauss_columns())))
+    def _equations(self, x: ca.SX, length: ca.SX, lam: ca.SX, tau: ca.SX, a: ca.SX,
+                   r_d: ca.SX, extra: Any) -> list[ca.SX]:
+        return _collocation_residual(self.mesh, x, length, lam, tau, a, r_d)
 
 
 @dataclass(frozen=True)
