@@ -154,7 +154,7 @@ def _concrete(spec: PhasedMeshSpec) -> CollocationMesh:
 
 @lru_cache(maxsize=64)
 def _layout_mesh(layout: PhaseLayout, bounds: tuple[float, ...]) -> CollocationMesh:
-    # Building the Lagrange matrices costs milliseconds: once per layout and edges.
+    # One mesh per layout and edges: the solvers ask for it at every solve.
     return CollocationMesh(layout.breaks(np.asarray(bounds)), layout.degree)
 
 
