@@ -28,6 +28,15 @@ def no_negative_zero(x: _T) -> _T:
     return x + 0.0
 
 
+def tension_per_tendon(tension: _T, n_tendons: int) -> _T:
+    """The share of each of ``n_tendons`` tendons of a meridional tension already in SI.
+
+    ``tension`` is N per radian (a :class:`~envelope.profile.Meridian`'s);
+    the tendons share the ``2*pi`` radians of the circumference.
+    """
+    return 2.0 * np.pi * tension / n_tendons
+
+
 @dataclass(frozen=True)
 class Scales:
     """Payload weight, the length scale and the specific buoyancy.
@@ -92,4 +101,4 @@ class Scales:
         return tau * self.specific_buoyancy * self.length_scale * (z + a)
 
 
-__all__ = ["Scales", "no_negative_zero"]
+__all__ = ["Scales", "no_negative_zero", "tension_per_tendon"]

@@ -44,6 +44,7 @@ from pxr import Gf, Kind, Sdf, Usd, UsdGeom, UsdValidation, Vt
 
 from envelope.errors import BalloonError, InputError
 from envelope.profile import Meridian
+from envelope.scales import tension_per_tendon
 from envelope.validate import check_int, check_real
 
 from .atomic import write_bytes
@@ -100,7 +101,7 @@ class _Shape:
         self.faces = mesh.faces
         self.points = np.asarray(mesh.vertices, dtype=np.float32)
         self.normals = np.asarray(mesh.vertex_normals, dtype=np.float32)
-        load = 2.0 * np.pi * meridian.tension / n_gores
+        load = tension_per_tendon(meridian.tension, n_gores)
         self.load = load[station]
         self.pressure = meridian.pressure[station]
         ring = 1 + np.arange(n - 2)[None, :] * m + (np.arange(n_gores) * (m // n_gores))[:, None]

@@ -34,6 +34,7 @@ import numpy as np
 
 from envelope.errors import BalloonError, InputError
 from envelope.profile import Meridian
+from envelope.scales import tension_per_tendon
 
 from ..mesh import mesh_vertices, revolve_faces
 
@@ -110,7 +111,7 @@ def viewer_data(frames: Sequence[tuple[float, Meridian]], taus: Sequence[float],
         raise InputError("viewer frames need one station count (at most 65535)")
     positions = np.stack([mesh_vertices(m, segments) for m in meridians])
     station = np.concatenate([[0], np.repeat(np.arange(1, n_st - 1), segments), [n_st - 1]])
-    load = np.stack([2.0 * np.pi * m.tension / n_gores for m in meridians])
+    load = np.stack([tension_per_tendon(m.tension, n_gores) for m in meridians])
     pressure = np.stack([m.pressure for m in meridians])
     return {
         "nVertices": int(positions.shape[1]),
