@@ -16,7 +16,6 @@ import time
 from collections.abc import Callable, Sequence
 
 import numpy as np
-from scipy.interpolate import BarycentricInterpolator
 
 from .collocation import CollocationMesh
 from .errors import ConvergenceError, InputError
@@ -251,9 +250,21 @@ class _BranchHistory:
             self.points.pop()
 
     def at(self, arc: float) -> np.ndarray:
-        """The polynomial through the points, at arclength ``arc``."""
-        knots = np.array([a for a, _ in self.points])
-        return BarycentricInterpolator(knots, np.array([w for _, w in self.points]))(arc)
+        """The polynomial through the points, at arclength ``arc``.
+
+        Lagrange weights of two or three knots, written out: scipy's
+        BarycentricInterpolator gives the same point (to 8e-16) but costs
+        35-90 us per prediction against 13 us, 7 % of a sweep shape.
+        """
+        knots = [a for a, _ in self.points]
+        out = None
+        for i, (a_i, w) in enumerate(self.points):
+            c = 1.0
+            for j, a_j in enumerate(knots):
+                if j != i:
+                    c *= (arc - a_j) / (a_i - a_j)
+            out = c * w if out is None else out + c * w
+        return out
 
     def ahead(self, ds: float) -> np.ndarray:
         """The prediction ``ds`` ahead of the current point (needs a secant)."""
