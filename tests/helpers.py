@@ -124,3 +124,36 @@ def assert_one_line(code: int, err: str, status: int, *words: str, startswith: s
     for w in words:
         assert w in line, f"{w!r} not in {line!r}"
     return line
+
+
+def run_cli(argv: list[str], capsys) -> tuple[int, str, str]:
+    """``balloon ARGV`` in-process: (exit status, stdout, stderr). argparse exits count too."""
+    from export.cli import main
+
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def light_text(**edits: str) -> str:
+    """The light example with ``key = value`` lines replaced (key as in the file)."""
+    lines = []
+    for line in LIGHT.read_text().splitlines():
+        key = line.split("=", 1)[0].strip()
+        lines.append(f"{key} = {edits.pop(key)}" if key in edits and "=" in line else line)
+    assert not edits, f"keys not in the light example: {edits}"
+    return "\n".join(lines) + "\n"
+
+
+def design_fails(tmp_path: Path, capsys, mission: Path | str, *words: str) -> str:
+    """``balloon design MISSION`` exits 2 with one line holding ``words``, writing nothing."""
+    from export.cli import EXIT_INPUT
+
+    out = tmp_path / "out"
+    code, stdout, err = run_cli(["design", str(mission), "--out", str(out), "--quiet"], capsys)
+    line = assert_one_line(code, err, EXIT_INPUT, *words)
+    assert stdout == "" and not out.exists()
+    return line

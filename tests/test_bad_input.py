@@ -36,7 +36,7 @@ from export.cli import EXIT_INPUT, main
 from export.job import run_job
 from export.mission import MISSION_KEYS, KeySpec, load_mission, parse_mission
 from gores import cut_gores
-from tests.helpers import LIGHT, assert_one_line, key_as_shown, with_key
+from tests.helpers import LIGHT, assert_one_line, key_as_shown, run_cli, with_key
 
 # -- helpers -------------------------------------------------------------------------------------
 
@@ -115,16 +115,6 @@ def write_mission(folder: Path, data: dict | str, name: str = "mission.toml") ->
     path = folder / name
     path.write_text(data if isinstance(data, str) else mission_text(data))
     return path
-
-
-def run_cli(argv: list[str], capsys) -> tuple[int, str, str]:
-    """``main(argv)`` in-process: (exit status, stdout, stderr). argparse exits count too."""
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
 
 
 def assert_nothing_written(out: Path) -> None:

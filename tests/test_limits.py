@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -24,42 +23,14 @@ from envelope.limits import (
     highest_launch_altitude,
     lowest_launch_altitude,
 )
-from export.cli import EXIT_INPUT, TAU_COUNT_MAX, main
-from tests.helpers import LIGHT, assert_one_line
-
-
-def _cli(argv: list[str], capsys) -> tuple[int, str, str]:
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def _light_text(**edits: str) -> str:
-    """The light example with ``key = value`` lines replaced (key as in the file)."""
-    lines = []
-    for line in LIGHT.read_text().splitlines():
-        key = line.split("=", 1)[0].strip()
-        lines.append(f"{key} = {edits.pop(key)}" if key in edits and "=" in line else line)
-    assert not edits, f"keys not in the light example: {edits}"
-    return "\n".join(lines) + "\n"
-
-
-def _design_fails(tmp_path: Path, capsys, mission: Path | str, *words: str) -> str:
-    out = tmp_path / "out"
-    code, stdout, err = _cli(["design", str(mission), "--out", str(out), "--quiet"], capsys)
-    line = assert_one_line(code, err, EXIT_INPUT, *words)
-    assert stdout == "" and not out.exists()
-    return line
-
+from export.cli import EXIT_INPUT, TAU_COUNT_MAX
+from tests.helpers import assert_one_line, design_fails, light_text, run_cli
 
 # -- documented ranges -----------------------------------------------------------------------
 
 def test_balloon_shape_with_2100_tau_values(capsys):
     taus = [f"{t:.10g}" for t in np.geomspace(1.0, TAU_MAX, 2100)]
-    code, out, err = _cli(["shape", "--sigma", "0.5", "--json", "--tau", *taus], capsys)
+    code, out, err = run_cli(["shape", "--sigma", "0.5", "--json", "--tau", *taus], capsys)
     assert (code, err) == (0, "")
     objs = json.loads(out)
     assert len(objs) == 2100 and objs[-1]["tau"] == TAU_MAX
@@ -71,7 +42,7 @@ def test_balloon_shape_with_2100_tau_values(capsys):
 
 
 def test_too_many_tau_values_on_the_command_line(capsys):
-    code, out, err = _cli(["shape", "--sigma", "0.5", "--tau",
+    code, out, err = run_cli(["shape", "--sigma", "0.5", "--tau",
                            *["2"] * (TAU_COUNT_MAX + 1)], capsys)
     assert_one_line(code, err, EXIT_INPUT, "--tau", f"at most {TAU_COUNT_MAX}")
     assert out == ""
@@ -90,15 +61,15 @@ def test_lowest_launch_altitude_against_the_atmosphere():
 
 def test_float_above_the_solver_range_names_the_launch_altitude(tmp_path, capsys):
     f = tmp_path / "high.toml"
-    f.write_text(_light_text(altitude="70000.0"))
+    f.write_text(light_text(altitude="70000.0"))
     low = lowest_launch_altitude(70000.0)
-    _design_fails(tmp_path, capsys, f, "ascent.launch_altitude = 0.0", f"[{low:g}, ")
+    design_fails(tmp_path, capsys, f, "ascent.launch_altitude = 0.0", f"[{low:g}, ")
 
 
 def test_launch_a_rounding_step_below_float(tmp_path, capsys):
     f = tmp_path / "close.toml"
-    f.write_text(_light_text(launch_altitude=repr(math.nextafter(30000.0, 0.0))))
-    _design_fails(tmp_path, capsys, f, "ascent.launch_altitude = 29999.999999999996",
+    f.write_text(light_text(launch_altitude=repr(math.nextafter(30000.0, 0.0))))
+    design_fails(tmp_path, capsys, f, "ascent.launch_altitude = 29999.999999999996",
                   "allowed range", "ascent steps")
     high = highest_launch_altitude(30000.0, 16)
     assert high == pytest.approx(30000.0 - 15 * MIN_ALTITUDE_STEP)
@@ -177,9 +148,9 @@ def test_a_job_of_too_many_steps_times_gores_is_refused_before_the_ascent(tmp_pa
     monkeypatch.setattr("export.job.ascent_states", no_ascent)
     assert envelope.sizing.ascent_states is not no_ascent
     f = tmp_path / "big.toml"
-    text = _light_text(steps=str(JOB_SIZE_MAX // 1000 + 1))
+    text = light_text(steps=str(JOB_SIZE_MAX // 1000 + 1))
     f.write_text(text.replace("film_width = 1.6", "count = 1000"))
-    _design_fails(tmp_path, capsys, f, "ascent.steps = 31", "1000 gores", "gores.count",
+    design_fails(tmp_path, capsys, f, "ascent.steps = 31", "1000 gores", "gores.count",
                   f"at most {JOB_SIZE_MAX}", "ascent.steps <= 30")
 
 

@@ -24,42 +24,14 @@ import pytest
 import export.atomic
 from envelope.errors import InputError
 from export.atomic import write_bytes, write_files
-from export.cli import EXIT_FAILURE, EXIT_INPUT, main, one_line
+from export.cli import EXIT_FAILURE, EXIT_INPUT, one_line
 from export.readfile import MISSION_MAX_BYTES, parse_toml, read_mission_bytes
-from tests.helpers import LIGHT, assert_one_line, snapshot
-
-
-def _cli(argv: list[str], capsys) -> tuple[int, str, str]:
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def _light_text(**edits: str) -> str:
-    """The light example with ``key = value`` lines replaced (key as in the file)."""
-    lines = []
-    for line in LIGHT.read_text().splitlines():
-        key = line.split("=", 1)[0].strip()
-        lines.append(f"{key} = {edits.pop(key)}" if key in edits and "=" in line else line)
-    assert not edits, f"keys not in the light example: {edits}"
-    return "\n".join(lines) + "\n"
-
-
-def _design_fails(tmp_path: Path, capsys, mission: Path | str, *words: str) -> str:
-    out = tmp_path / "out"
-    code, stdout, err = _cli(["design", str(mission), "--out", str(out), "--quiet"], capsys)
-    line = assert_one_line(code, err, EXIT_INPUT, *words)
-    assert stdout == "" and not out.exists()
-    return line
-
+from tests.helpers import LIGHT, assert_one_line, design_fails, light_text, run_cli, snapshot
 
 # -- reading the mission file ------------------------------------------------------------------
 
 def test_dev_zero_is_refused_without_reading(tmp_path, capsys):
-    _design_fails(tmp_path, capsys, "/dev/zero", "/dev/zero", "character device",
+    design_fails(tmp_path, capsys, "/dev/zero", "/dev/zero", "character device",
                   "not a regular file")
 
 
@@ -71,7 +43,7 @@ def test_a_fifo_is_refused_without_blocking(tmp_path, capsys):
     old = signal.signal(signal.SIGALRM, lambda *a: pytest.fail("reading a FIFO blocked"))
     signal.alarm(10)
     try:
-        _design_fails(tmp_path, capsys, fifo, "mission.toml", "pipe (FIFO)")
+        design_fails(tmp_path, capsys, fifo, "mission.toml", "pipe (FIFO)")
     finally:
         signal.alarm(0)
         signal.signal(signal.SIGALRM, old)
@@ -90,21 +62,21 @@ def test_a_file_over_the_size_limit_is_refused(tmp_path):
 def test_deep_nesting_is_one_input_error(tmp_path, capsys):
     deep = tmp_path / "deep.toml"
     deep.write_text("a = " + "[" * 600 + "]" * 600 + "\n")
-    _design_fails(tmp_path, capsys, deep, "deep.toml", "nested too deep")
+    design_fails(tmp_path, capsys, deep, "deep.toml", "nested too deep")
     with pytest.raises(InputError, match="nested too deep"):
         parse_toml(b"x = " + b"{a = " * 600 + b"1" + b"}" * 600, "inline")
 
 
 def test_an_integer_past_pythons_digit_limit_is_one_input_error(tmp_path, capsys):
     f = tmp_path / "digits.toml"
-    f.write_text(_light_text(mass="1" + "0" * 5000))
-    _design_fails(tmp_path, capsys, f, "digits.toml", f"more than {sys.get_int_max_str_digits()}")
+    f.write_text(light_text(mass="1" + "0" * 5000))
+    design_fails(tmp_path, capsys, f, "digits.toml", f"more than {sys.get_int_max_str_digits()}")
 
 
 def test_an_integer_too_large_for_a_float_names_the_key(tmp_path, capsys):
     f = tmp_path / "huge.toml"
-    f.write_text(_light_text(mass="1" + "0" * 400))
-    line = _design_fails(tmp_path, capsys, f, "payload.mass", "out of range", "allowed range")
+    f.write_text(light_text(mass="1" + "0" * 400))
+    line = design_fails(tmp_path, capsys, f, "payload.mass", "out of range", "allowed range")
     assert len(line) < 200, line
 
 
@@ -123,24 +95,24 @@ def test_control_characters_in_a_key_are_escaped(tmp_path, capsys):
     f = tmp_path / "mission.toml"
     f.write_text(LIGHT.read_text().replace("[payload]\n",
                                            '[payload]\n"ma\\nss\\u001b[31m" = 1.0\n', 1))
-    line = _design_fails(tmp_path, capsys, f, "ma\\nss\\x1b[31m", "not a mission key")
+    line = design_fails(tmp_path, capsys, f, "ma\\nss\\x1b[31m", "not a mission key")
     assert line.isprintable()
 
 
 def test_control_characters_in_the_mission_path_are_escaped(tmp_path, capsys):
     f = tmp_path / f"x{CONTROL}y.toml"
     f.write_text("[payload]\nmass = -1.0\n")
-    line = _design_fails(tmp_path / "w", capsys, f, "x\\n\\x1b[31m")
+    line = design_fails(tmp_path / "w", capsys, f, "x\\n\\x1b[31m")
     assert line.isprintable()
     missing = tmp_path / "gone\n\x1b[2J.toml"
-    line = _design_fails(tmp_path / "v", capsys, missing, "does not exist")
+    line = design_fails(tmp_path / "v", capsys, missing, "does not exist")
     assert line.isprintable()
 
 
 def _two_steps(folder: Path) -> Path:
     """The light example with 2 ascent steps (a job that reaches its write step quickly)."""
     f = folder / "two-steps.toml"
-    f.write_text(_light_text(steps="2"))
+    f.write_text(light_text(steps="2"))
     return f
 
 
@@ -181,7 +153,7 @@ def test_another_users_file_in_a_sticky_folder_stops_the_write(old_set, monkeypa
 def test_the_cli_names_the_product_that_cannot_be_replaced(tmp_path, capsys):
     out = tmp_path / "out"
     (out / "loads.md").mkdir(parents=True)
-    code, _, err = _cli(["design", str(_two_steps(tmp_path)), "--out", str(out), "--quiet"],
+    code, _, err = run_cli(["design", str(_two_steps(tmp_path)), "--out", str(out), "--quiet"],
                         capsys)
     line = assert_one_line(code, err, EXIT_FAILURE, str(out / "loads.md"), "folder")
     assert ".tmp" not in line
@@ -201,7 +173,7 @@ def test_a_full_disk_names_the_file_and_leaves_no_new_folder(tmp_path, monkeypat
 
     monkeypatch.setattr(os, "fsync", full)
     out = tmp_path / "new" / "deeper"
-    code, _, err = _cli(["design", str(_two_steps(tmp_path)), "--out", str(out), "--quiet"],
+    code, _, err = run_cli(["design", str(_two_steps(tmp_path)), "--out", str(out), "--quiet"],
                         capsys)
     line = assert_one_line(code, err, EXIT_FAILURE, "No space left")
     named = re.search(rf"could not write {re.escape(str(out))}/(\S+): ", line)
@@ -224,7 +196,7 @@ def test_a_write_error_names_the_product_not_the_staged_file(old_set, monkeypatc
 def test_plot_onto_a_folder_is_refused_and_nothing_is_staged_in_its_parent(tmp_path, capsys):
     target = tmp_path / "dir"
     target.mkdir()
-    code, out, err = _cli(["shape", "--sigma", "0.5", "--plot", str(target)], capsys)
+    code, out, err = run_cli(["shape", "--sigma", "0.5", "--plot", str(target)], capsys)
     assert_one_line(code, err, EXIT_INPUT, "--plot", "is a folder")
     with pytest.raises(OSError) as info:
         write_bytes(target, b"png")
@@ -255,7 +227,7 @@ def _home_cases(tmp_path: Path) -> dict[str, str]:
 def test_bad_input_with_an_unusable_home_prints_one_line(case, tmp_path):
     home = _home_cases(tmp_path)[case]
     bad = tmp_path / "bad.toml"
-    bad.write_text(_light_text(mass="-1.0"))
+    bad.write_text(light_text(mass="-1.0"))
     env = {k: v for k, v in os.environ.items()
            if k not in ("MPLCONFIGDIR", "XDG_CONFIG_HOME", "XDG_CACHE_HOME")}
     env["HOME"] = home
@@ -270,7 +242,7 @@ def test_a_whole_job_with_home_a_regular_file_is_silent(tmp_path):
     """ezdxf and matplotlib both load (DXF and PNG products); neither may complain."""
     home = _home_cases(tmp_path)["a-file"]
     mission = tmp_path / "m.toml"
-    mission.write_text(_light_text(steps="2"))
+    mission.write_text(light_text(steps="2"))
     env = {k: v for k, v in os.environ.items()
            if k not in ("MPLCONFIGDIR", "XDG_CONFIG_HOME", "XDG_CACHE_HOME")}
     env["HOME"] = home
