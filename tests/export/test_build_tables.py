@@ -6,6 +6,7 @@ import csv
 import io
 import json
 import math
+from decimal import Decimal
 
 import numpy as np
 
@@ -44,7 +45,10 @@ def test_csv_has_the_build_columns_and_blanks_where_undefined():
                     assert row[j] == ""
                 else:
                     ulp = 5e-11 if name == "film_thickness_m" else HALF_ULP
-                    assert abs(float(row[j]) - v) <= ulp * (1 + 1e-9), (name, row[j], v)
+                    # In exact decimals: parsing a 9-digit number back to a float
+                    # alone costs up to 1.5e-8, a twentieth of the half unit.
+                    assert abs(Decimal(row[j]) - Decimal(float(v))) <= Decimal(ulp) * (
+                        1 + Decimal("1e-9")), (name, row[j], v)
 
 
 def test_json_nulls_where_undefined_and_reloads_exactly():
