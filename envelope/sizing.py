@@ -288,11 +288,13 @@ def ascent_states(
     balloon: SizedBalloon,
     altitudes: Sequence[float],
     progress: Callable[[int], None] | None = None,
+    full_altitude: float | None = None,
 ) -> tuple[AscentState, ...]:
     """The balloon at each altitude of the ascent, solved as one warm-started sweep.
 
-    ``tau(h) = rho_air(h) / rho_air(h_float)`` below float (fixed gas mass at
-    ambient temperature), 1 at and above it.
+    ``tau(h) = rho_air(h) / rho_air(h_full)`` below the full altitude (fixed
+    gas mass at ambient temperature), 1 at and above it; ``h_full`` is the
+    float altitude unless given (free lift, :mod:`envelope.planning`).
 
     Parameters
     ----------
@@ -302,12 +304,15 @@ def ascent_states(
         Geometric altitudes, m, in [0, 86000].
     progress : callable, optional
         Called with the number of shapes solved so far.
+    full_altitude : float, optional
+        h_full, m, where the launch gas fills the design volume.
     """
     if balloon.float_altitude is None:
         raise InputError("ascent states need the float altitude of the balloon")
     hs = [check_real("ascent altitude", h, 0.0, atmosphere.ALTITUDE_MAX, unit="m")
           for h in altitudes]
-    taus = np.atleast_1d(atmosphere.volume_ratio(np.asarray(hs), balloon.float_altitude))
+    h_full = balloon.float_altitude if full_altitude is None else full_altitude
+    taus = np.atleast_1d(atmosphere.volume_ratio(np.asarray(hs), h_full))
     shapes: list[Shape] = list(solve_ascent_series(balloon.design, taus.tolist(), progress))
     shapes = [balloon.design if t == 1.0 else s for s, t in zip(shapes, taus, strict=True)]
     return tuple(AscentState(h, s, balloon) for h, s in zip(hs, shapes, strict=True))

@@ -21,12 +21,14 @@ import numpy as np
 
 from envelope.errors import InputError
 from envelope.loads import LoadTable, load_table, load_tables
+from envelope.planning import FreeLift, free_lift, performance_chart
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
 from gores import GorePattern, cut_gores
 
 from .atomic import write_files
 from .cutting_table import cutting_table_text
 from .dxf import dxf_text
+from .flight import ascent_png, performance_csv, performance_png
 from .mesh import display_meridian, revolve
 from .meshfiles import glb_bytes, stl_bytes
 from .mission import Mission
@@ -133,6 +135,39 @@ _GORE_KEYS = ("count", "film_width", "seam_allowance", "base_fitting_radius",
               "apex_fitting_radius", "width", "station_spacing")
 
 
+@dataclass(frozen=True)
+class MissionDesign:
+    """The sized balloon of a mission with its ascent, gores and loads: ``summary.json``.
+
+    What :func:`run_job` writes its files from, and all a sweep row needs.
+    """
+
+    balloon: SizedBalloon = field(repr=False)
+    lift: FreeLift
+    states: tuple[AscentState, ...] = field(repr=False)
+    gores: GorePattern = field(repr=False)
+    tables: tuple[LoadTable, ...] = field(repr=False)
+    summary: dict = field(repr=False)
+
+
+def mission_free_lift(mission: Mission) -> float:
+    """``ascent.free_lift`` of a mission (0 when the schema has no such key)."""
+    return float(getattr(mission.ascent, "free_lift", 0.0))
+
+
+def design_mission(mission: Mission,
+                   progress: Callable[[int], None] | None = None) -> MissionDesign:
+    """Size, solve the ascent, cut the gores and tabulate the loads of a mission (no files)."""
+    balloon = size_mission(mission)
+    lift = free_lift(balloon, mission_free_lift(mission), mission.ascent.launch_altitude)
+    states = ascent_states(balloon, mission.ascent_altitudes(), progress,
+                           full_altitude=lift.full_altitude)
+    gores = cut_mission_gores(mission, balloon)
+    tables = load_tables(balloon, states, n_tendons=gores.count, stations=LOAD_STATIONS)
+    summary = job_summary(mission, balloon, states, tables, gores, lift)
+    return MissionDesign(balloon, lift, states, gores, tables, summary)
+
+
 def run_job(
     mission: Mission,
     out_dir: str | os.PathLike[str],
@@ -151,10 +186,13 @@ def run_job(
     """
     start = time.perf_counter()
     out = check_output(out_dir)
-    balloon = size_mission(mission)
-    states = ascent_states(balloon, mission.ascent_altitudes(), progress)
-    gores = cut_mission_gores(mission, balloon)
+    core = design_mission(mission, progress)
+    balloon, states, gores, tables, summary = (core.balloon, core.states, core.gores,
+                                               core.tables, core.summary)
     n = gores.count
+    chart = performance_chart(balloon, envelope_mass=summary.get("envelope_mass_kg"),
+                              launch_altitude=mission.ascent.launch_altitude,
+                              free_lift=core.lift.free_lift)
 
     # Stations graded like the collocation mesh: dense at the apex, where the
     # gas bubble sits at low altitude, and at the base.
@@ -165,9 +203,7 @@ def run_job(
     frames = [(s.altitude, display_meridian(balloon.meridian(s.shape, stations), floor))
               for s in states]
     design_table = load_table(balloon, n_tendons=n, stations=LOAD_STATIONS)
-    tables = load_tables(balloon, states, n_tendons=n, stations=LOAD_STATIONS)
-    summary = job_summary(mission, balloon, states, tables, gores)
-    family, labels = _family(states)
+    family, labels = _family(states, core.lift.full_altitude)
 
     products: dict[str, bytes] = {
         "summary.json": (json.dumps(summary, indent=2) + "\n").encode("utf-8"),
@@ -188,29 +224,37 @@ def run_job(
         "tendon_load.png": tendon_load_png(family, balloon.weight, balloon.length_scale, n,
                                            labels),
         "gore.png": gore_png(gores),
+        "ascent.png": ascent_png(states, core.lift),
+        "performance.csv": performance_csv(chart).encode("utf-8"),
+        "performance.png": performance_png(chart, mission.name),
     }
     products["balloon.usda"], products["balloon.usdc"] = usd_bytes(design_m, n, frames,
                                                                     segments=n)
-    products["report.md"] = report_markdown(summary, states, tables,
-                                            list(products)).encode("utf-8")
+    products["report.md"] = report_markdown(summary, states, tables, list(products),
+                                            chart).encode("utf-8")
     _make_folder(out)
     files = tuple(write_files(out, products))
     return JobResult(mission, balloon, states, gores, summary, files,
                      time.perf_counter() - start)
 
 
-def _family(states: tuple[AscentState, ...], most: int = 9) -> tuple[list, list[str]]:
+def _family(states: tuple[AscentState, ...], full_altitude: float,
+            most: int = 9) -> tuple[list, list[str]]:
     """About ``most`` shapes of the ascent for the figures (float first), with labels."""
     # Float first, launch last, evenly between.
     idx = np.unique(np.round(np.linspace(len(states) - 1, 0, most)).astype(int))[::-1]
     picked = [states[i] for i in idx]
     labels = [f"{s.altitude / 1000:.1f} km, tau = {s.tau:.3g}" for s in picked]
+    # Full (and venting) between h_full and float: only with free lift or superheat.
+    labels = [lab + (" (full)" if s.altitude >= full_altitude and s is not states[-1] else "")
+              for lab, s in zip(labels, picked, strict=True)]
     labels[0] = f"float {labels[0]}"
     return [s.shape for s in picked], labels
 
 
 def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentState, ...],
-                tables: tuple[LoadTable, ...], gores: GorePattern) -> dict:
+                tables: tuple[LoadTable, ...], gores: GorePattern,
+                lift: FreeLift | None = None) -> dict:
     """The ``summary.json`` object (SPEC section 7 keys first, SI units)."""
     d = balloon.design
     n = gores.count
@@ -256,4 +300,6 @@ def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentSta
         "launch_volume_m3": states[0].volume,
         "ascent_steps": len(states),
     })
+    if lift is not None:
+        out.update(lift.summary())
     return out

@@ -6,6 +6,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 from envelope.loads import LoadTable
+from envelope.planning import PerformanceChart
 from envelope.sizing import AscentState
 
 #: What each product file is, and which program opens it.
@@ -27,6 +28,9 @@ FILE_NOTES: dict[str, str] = {
     "profiles.png": "figure: float shape and ascent family",
     "tendon_load.png": "figure: tendon load along the meridian",
     "gore.png": "figure: gore outline",
+    "ascent.png": "figure: gas volume against altitude, the full altitude marked",
+    "performance.csv": "performance chart: float altitude against suspended load (planning)",
+    "performance.png": "figure: the performance chart, the design point marked",
 }
 
 
@@ -35,7 +39,8 @@ def _row(label: str, value: str, unit: str = "") -> str:
 
 
 def report_markdown(summary: Mapping, states: Sequence[AscentState],
-                    tables: Sequence[LoadTable], files: Sequence[str]) -> str:
+                    tables: Sequence[LoadTable], files: Sequence[str],
+                    performance: PerformanceChart | None = None) -> str:
     """The report page.
 
     Parameters
@@ -48,6 +53,8 @@ def report_markdown(summary: Mapping, states: Sequence[AscentState],
         The load table of each state (same order).
     files : sequence of str
         Names of every file the job writes, linked from the report.
+    performance : PerformanceChart, optional
+        Adds the flight-planning section.
     """
     s = summary
     lines = [
@@ -104,12 +111,18 @@ def report_markdown(summary: Mapping, states: Sequence[AscentState],
         "Max tendon load (N) |",
         "|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|",
     ]
+    h_full = s.get("full_altitude_m", s["float_altitude_m"])
     for st, t in zip(states, tables, strict=True):
+        if h_full < s["float_altitude_m"] and st.altitude >= h_full and not lines[-1].startswith(
+                "| **"):
+            lines.append(f"| **full at {h_full:,.0f}** | 1 | | | | | | | | |")
         lines.append(
             f"| {st.altitude:,.0f} | {st.tau:.4g} | {_angle(math.degrees(st.shape.theta0))} | "
             f"{st.zero_pressure_level:.2f} | {st.height:.2f} | {st.diameter:.2f} | "
             f"{st.cross_section:,.0f} | {st.volume:,.0f} | {st.apex_pressure:.3f} | "
             f"{t.tendon_load_max:,.1f} |")
+    if performance is not None:
+        lines += _planning(s, performance)
     lines += [
         "",
         "## Gore pattern",
@@ -130,6 +143,43 @@ def report_markdown(summary: Mapping, states: Sequence[AscentState],
         "",
     ]
     return "\n".join(lines)
+
+
+def _planning(s: Mapping, chart: PerformanceChart) -> list[str]:
+    """The flight-planning section: free lift, full altitude, the performance chart."""
+    i = chart.design_index
+    lines = [
+        "",
+        "## Flight planning",
+        "",
+        "| Quantity | Value | Unit |",
+        "|:--|--:|:--|",
+        _row("Free lift (fraction of payload + envelope weight)", f"{s['free_lift']:g}"),
+        _row("Launch gas", f"{s['launch_gas_mass_kg']:,.2f}", "kg"),
+        _row("Launch gas volume at the launch site", f"{s['launch_gas_volume_m3']:,.1f}", "m^3"),
+        _row("Full altitude (gas fills the design volume)", f"{s['full_altitude_m']:,.0f}", "m"),
+        _row("Gas vented from full to float", f"{s['vented_gas_mass_kg']:,.2f}", "kg"),
+        "",
+        "Below the full altitude tau = rho_air(h)/rho_air(h_full); above it the balloon is "
+        "full, vents, and tau = 1.",
+        "",
+        "![ascent](ascent.png)",
+        "",
+        f"Performance chart of this balloon ({chart.volume:,.0f} m^3, envelope "
+        f"{chart.envelope_mass:,.1f} kg): float altitude against suspended load from "
+        "b(h) V = (m + m_envelope) g, U.S. Standard Atmosphere 1976. The design point "
+        f"is {chart.payload[i]:g} kg at {chart.altitude[i]:,.0f} m; the heaviest load that "
+        f"floats above the launch site is {chart.payload[-1]:,.0f} kg "
+        "([performance.csv](performance.csv)).",
+        "",
+        "![performance](performance.png)",
+        "",
+        "| Payload (kg) | Float altitude (m) | Launch gas (kg) |",
+        "|--:|--:|--:|",
+    ]
+    lines += [f"| {m:,.1f} | {h:,.0f} | {g:,.2f} |" for m, h, g in
+              zip(chart.payload, chart.altitude, chart.launch_gas_mass, strict=True)]
+    return lines
 
 
 def _angle(deg: float) -> str:
