@@ -3,7 +3,10 @@
 ``balloon shape --sigma S [--tau T ...] [--json] [--plot FILE.png]``
     the nondimensional design or ascent shape (SPEC section 7);
 ``balloon design [MISSION.toml] --out DIR``
-    the whole job on a mission file, or on the built-in example mission.
+    the whole job on a mission file, or on the built-in example mission;
+``balloon sweep MISSION.toml --payload KG... --altitude M... [--areal-density KG_M2...]
+[--jobs N] --out DIR``
+    size every combination in parallel into ``DIR/sweep.csv`` and ``DIR/sweep.png``.
 
 Exit status: 0 done; 1 a file could not be written (nothing is left
 half-written); 2 bad input (one line on stderr naming the value and its
@@ -28,10 +31,17 @@ EXIT_INPUT = 2
 EXIT_CONVERGENCE = 3
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """A sub-command parser whose errors are one line on stderr (exit 2), no usage block."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(EXIT_INPUT, f"{self.prog}: error: {message}\n")
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="balloon", description=(
         "Structural design of zero-pressure natural-shape scientific balloons."))
-    sub = p.add_subparsers(dest="command", required=True)
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
 
     sh = sub.add_parser("shape", help="solve a design or ascent shape (nondimensional)")
     sh.add_argument("--sigma", required=True, metavar="S",
@@ -46,6 +56,18 @@ def _parser() -> argparse.ArgumentParser:
     de.add_argument("mission", nargs="?", help="mission TOML file (default: built-in example)")
     de.add_argument("--out", required=True, metavar="DIR", help="output folder")
     de.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+
+    sw = sub.add_parser("sweep", help="size every payload x altitude x film of a mission")
+    sw.add_argument("mission", help="mission TOML file: every key but the swept ones")
+    sw.add_argument("--payload", nargs="+", required=True, metavar="KG",
+                    help="payload masses, kg, > 0")
+    sw.add_argument("--altitude", nargs="+", required=True, metavar="M",
+                    help="float altitudes, m, in (0, 86000]")
+    sw.add_argument("--areal-density", nargs="+", metavar="KG_M2",
+                    help="envelope areal densities, kg/m^2, > 0 (default: the mission's)")
+    sw.add_argument("--jobs", metavar="N", help="worker processes (default: all cores)")
+    sw.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     return p
 
 
@@ -147,6 +169,55 @@ def _design(args: argparse.Namespace) -> int:
     return 0
 
 
+def _numbers(name: str, texts: Sequence[str]) -> list[float]:
+    """Each word of ``texts`` as a float (the ranges are checked by the sweep)."""
+    out = []
+    for t in texts:
+        try:
+            out.append(float(t))
+        except ValueError:
+            raise InputError(f"{name} = {t.strip()!r} is not a number") from None
+    return out
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from .job import check_output
+    from .mission import load_mission
+    from .sweep import run_sweep, sweep_cases, write_sweep
+
+    mission = load_mission(args.mission)
+    films = (_numbers("--areal-density", args.areal_density) if args.areal_density
+             else [mission.envelope.areal_density])
+    cases = sweep_cases(_numbers("--payload", args.payload),
+                        _numbers("--altitude", args.altitude), films)
+    jobs = None if args.jobs is None else _number("--jobs", args.jobs, 1, 256)
+    if jobs is not None and not jobs.is_integer():
+        raise InputError(f"--jobs = {args.jobs.strip()!r} is not a whole number; allowed "
+                         "range [1, 256]")
+    check_output(args.out)
+    bar = None
+    progress = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(cases), desc="sweep cases", unit="case", file=sys.stderr,
+                   leave=False, disable=None)
+
+        def progress(done: int) -> None:
+            bar.n = done
+            bar.refresh()
+    try:
+        result = run_sweep(mission, cases, None if jobs is None else int(jobs), progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    files = write_sweep(result, args.out, mission.name)
+    if not args.quiet:
+        print(f"{mission.name}: {len(result.rows)} cases, {result.failed} could not be "
+              f"sized; {', '.join(str(f) for f in files)}")
+    return 0
+
+
 def summary_text(result) -> str:
     """The short summary printed at the end of ``balloon design``."""
     s = result.summary
@@ -171,7 +242,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(_protect_negative_numbers(
         sys.argv[1:] if argv is None else argv))
     try:
-        status = _shape(args) if args.command == "shape" else _design(args)
+        status = {"shape": _shape, "design": _design, "sweep": _sweep}[args.command](args)
         # Flush here, inside the handlers: a closed pipe (| head) then ends
         # quietly instead of failing at interpreter exit.
         sys.stdout.flush()

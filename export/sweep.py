@@ -1,0 +1,283 @@
+"""Trade studies (``balloon sweep``): size every payload x altitude x film of a mission.
+
+Each case is the mission file with ``payload.mass``, ``float.altitude`` and
+``envelope.areal_density`` replaced, sized by :func:`export.job.design_mission`
+(the same sizing, ascent, gores and loads as ``balloon design``, without the
+meshes, USD, drawings and files), so a row holds exactly the figures of that
+case's ``summary.json``. Cases run in parallel on worker processes
+(:class:`concurrent.futures.ProcessPoolExecutor`); a case that cannot be sized
+keeps its row with a one-line ``error`` and the others go on. Rows are in case
+order whatever the number of processes, so the outputs are byte-identical
+for the same inputs.
+
+``sweep.csv``: one row per case, floats in Python's shortest round-trip form
+(as in ``summary.json``), empty cells where a case failed. ``sweep.png``:
+volume and envelope mass against payload, one line per float altitude (line
+style per areal density).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import os
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from envelope.errors import InputError
+from envelope.validate import check_int, check_real
+
+from .mission import Mission, parse_mission
+
+#: The case's own inputs, first in each row.
+CASE_COLUMNS = ("case", "payload_kg", "float_altitude_m", "areal_density_kg_m2")
+#: Sizing keys of ``summary.json`` in every row.
+SIZING_KEYS = ("sigma", "volume_m3", "diameter_m", "height_m", "gore_length_m", "n_gores",
+               "film_mass_kg", "envelope_mass_kg", "max_tendon_load_N")
+#: Summary keys holding these words are the stress and safety figures of caps and
+#: tapes (SPEC section 10); a sweep carries them when its cases report them.
+STRESS_WORDS = ("stress", "safety", "margin")
+#: Most cases of one sweep.
+MAX_CASES = 100_000
+
+
+@dataclass(frozen=True)
+class SweepCase:
+    """One combination: index (row order), payload kg, float altitude m, areal density kg/m^2."""
+
+    index: int
+    payload: float
+    altitude: float
+    areal_density: float
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Rows of a sweep (dicts of :data:`CASE_COLUMNS`, summary keys and ``error``).
+
+    Attributes
+    ----------
+    rows : tuple of dict
+        One per case, in case order.
+    columns : tuple of str
+        CSV column order.
+    """
+
+    rows: tuple[dict[str, Any], ...]
+    columns: tuple[str, ...]
+
+    @property
+    def failed(self) -> int:
+        """Number of cases that could not be sized."""
+        return sum(1 for r in self.rows if r["error"])
+
+
+def sweep_cases(payloads: Sequence[float], altitudes: Sequence[float],
+                areal_densities: Sequence[float]) -> tuple[SweepCase, ...]:
+    """Every combination, payload slowest, areal density fastest; values checked.
+
+    Raises
+    ------
+    InputError
+        An empty list, a value out of range (payload > 0 kg, altitude in
+        (0, 86000] m, areal density > 0 kg/m^2) or more than MAX_CASES cases.
+    """
+    from envelope.atmosphere import ALTITUDE_MAX
+
+    lists = {"--payload": payloads, "--altitude": altitudes, "--areal-density": areal_densities}
+    for name, values in lists.items():
+        if len(values) == 0:
+            raise InputError(f"{name} needs at least one value")
+    ms = [check_real("--payload", v, 0.0, low_open=True, unit="kg") for v in payloads]
+    hs = [check_real("--altitude", v, 0.0, ALTITUDE_MAX, low_open=True, unit="m")
+          for v in altitudes]
+    ws = [check_real("--areal-density", v, 0.0, low_open=True, unit="kg/m^2")
+          for v in areal_densities]
+    n = len(ms) * len(hs) * len(ws)
+    if n > MAX_CASES:
+        raise InputError(f"{n} cases is out of range; allowed at most {MAX_CASES}")
+    return tuple(SweepCase(i, m, h, w)
+                 for i, (m, h, w) in enumerate(itertools.product(ms, hs, ws)))
+
+
+def _mission_data(mission: Mission) -> dict[str, Any]:
+    """The mission as the nested dict of its file's keys."""
+    return mission.to_dict()
+
+
+def case_mission(data: Mapping[str, Any], case: SweepCase) -> Mission:
+    """The mission of one case: the file's keys with the case's three values."""
+    d = {k: (dict(v) if isinstance(v, Mapping) else v) for k, v in data.items()}
+    d.setdefault("payload", {})["mass"] = case.payload
+    d.setdefault("float", {})["altitude"] = case.altitude
+    d.setdefault("envelope", {})["areal_density"] = case.areal_density
+    return parse_mission(d, source="<sweep case>", default_name=str(d.get("name", "sweep")))
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    first = text[0] if text else type(exc).__name__
+    return first.removeprefix("<sweep case>: ")
+
+
+def run_case(data: Mapping[str, Any], case: SweepCase) -> dict[str, Any]:
+    """Size one case: its row (summary values, ``error`` empty) or its one-line error."""
+    from envelope.errors import BalloonError
+
+    from .job import design_mission
+
+    row: dict[str, Any] = {"case": case.index, "payload_kg": case.payload,
+                           "float_altitude_m": case.altitude,
+                           "areal_density_kg_m2": case.areal_density, "error": ""}
+    try:
+        summary = design_mission(case_mission(data, case)).summary
+    except BalloonError as exc:
+        row["error"] = _one_line(exc)
+        return row
+    except Exception as exc:  # noqa: BLE001 - one case must not stop the others
+        row["error"] = f"{type(exc).__name__}: {_one_line(exc)}"
+        return row
+    for key, value in summary.items():
+        if key in SIZING_KEYS or any(w in key for w in STRESS_WORDS):
+            row[key] = value
+    # Without caps and tapes the envelope is the gore film alone.
+    row.setdefault("envelope_mass_kg", summary["film_mass_kg"])
+    return row
+
+
+def _run_chunk(data: Mapping[str, Any], cases: Sequence[SweepCase]) -> list[dict[str, Any]]:
+    return [run_case(data, c) for c in cases]
+
+
+def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = None,
+              progress: Callable[[int], None] | None = None) -> SweepResult:
+    """Size every case, on ``jobs`` processes (default: all cores; 1 runs in this process).
+
+    Parameters
+    ----------
+    mission : Mission
+        Gives every key but the three swept ones.
+    cases : sequence of SweepCase
+    jobs : int, optional
+        Worker processes, in [1, 256].
+    progress : callable, optional
+        Called with the number of cases done so far.
+    """
+    if mission.float.specific_buoyancy is not None:
+        raise InputError("float.specific_buoyancy is set in the mission: it fixes b_d, so "
+                         "a sweep over --altitude would not change it; remove the key")
+    from . import job  # noqa: F401 - imported once here, inherited by forked workers
+
+    n_jobs = (os.cpu_count() or 1) if jobs is None else check_int("--jobs", jobs, 1, 256)
+    data = _mission_data(mission)
+    rows: list[dict[str, Any] | None] = [None] * len(cases)
+    done = 0
+    if n_jobs == 1 or len(cases) <= 1:
+        for c in cases:
+            rows[c.index] = run_case(data, c)
+            done += 1
+            if progress:
+                progress(done)
+    else:
+        # A few chunks per worker: cheap to send, and the last ones balance the load.
+        size = max(1, min(8, len(cases) // (4 * n_jobs)))
+        chunks = [cases[i:i + size] for i in range(0, len(cases), size)]
+        with ProcessPoolExecutor(max_workers=min(n_jobs, len(chunks))) as pool:
+            futures = [pool.submit(_run_chunk, data, chunk) for chunk in chunks]
+            for fut in as_completed(futures):
+                for row in fut.result():
+                    rows[row["case"]] = row
+                    done += 1
+                if progress:
+                    progress(done)
+    complete = [r for r in rows if r is not None]
+    return SweepResult(tuple(complete), _columns(complete))
+
+
+def _columns(rows: Iterable[Mapping[str, Any]]) -> tuple[str, ...]:
+    extra: list[str] = []
+    for r in rows:
+        extra += [k for k in r if k not in CASE_COLUMNS and k not in SIZING_KEYS
+                  and k != "error" and k not in extra]
+    return (*CASE_COLUMNS, *SIZING_KEYS, *extra, "error")
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return repr(value) if np.isfinite(value) else ""
+    return str(value)
+
+
+def sweep_csv(result: SweepResult) -> str:
+    """``sweep.csv`` text: a header, one row per case, ``\\n`` line ends."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(result.columns)
+    for r in result.rows:
+        writer.writerow([_cell(r.get(k)) for k in result.columns])
+    return out.getvalue()
+
+
+def sweep_png(result: SweepResult, title: str = "") -> bytes:
+    """Volume and envelope mass against payload: one colour per altitude, one style per film."""
+    from matplotlib.ticker import FuncFormatter
+
+    from .plots import Figure, _png, matplotlib
+
+    ok = [r for r in result.rows if not r["error"]]
+    alts = sorted({r["float_altitude_m"] for r in result.rows})
+    films = sorted({r["areal_density_kg_m2"] for r in result.rows})
+    cmap = matplotlib.colormaps["viridis"]
+    styles = ("-", "--", ":", "-.")
+    fig = Figure(figsize=(11.0, 4.6))
+    axes = fig.subplots(1, 2)
+    for ax, key, label in ((axes[0], "volume_m3", "volume at float (m^3)"),
+                           (axes[1], "envelope_mass_kg", "envelope mass (kg)")):
+        for i, h in enumerate(alts):
+            for j, w in enumerate(films):
+                pts = sorted((r["payload_kg"], r[key]) for r in ok
+                             if r["float_altitude_m"] == h and r["areal_density_kg_m2"] == w)
+                if not pts:
+                    continue
+                x, y = zip(*pts, strict=True)
+                name = f"{h / 1000:g} km" + (f", {w * 1000:g} g/m^2" if len(films) > 1 else "")
+                ax.plot(x, y, styles[j % len(styles)], marker=".", lw=1.2, label=name,
+                        color=cmap(0.9 * i / max(len(alts) - 1, 1)))
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        for axis in (ax.xaxis, ax.yaxis):  # plain numbers, not 6 x 10^1
+            axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.6g}"))
+            axis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
+        ax.set_xlabel("payload (kg)")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", lw=0.3)
+    axes[0].legend(fontsize=7, title="float altitude", title_fontsize=7)
+    failed = f", {result.failed} cases could not be sized" if result.failed else ""
+    fig.suptitle(f"Sizing chart{': ' + title if title else ''} ({len(result.rows)} cases"
+                 f"{failed})")
+    fig.tight_layout()
+    return _png(fig)
+
+
+def write_sweep(result: SweepResult, out_dir: str | os.PathLike[str],
+                title: str = "") -> list:
+    """Write ``sweep.csv`` and ``sweep.png`` into ``out_dir`` atomically (all or nothing)."""
+    from .atomic import write_files
+    from .job import _make_folder, check_output
+
+    out = check_output(out_dir)
+    products = {"sweep.csv": sweep_csv(result).encode("utf-8"),
+                "sweep.png": sweep_png(result, title)}
+    _make_folder(out)
+    return write_files(out, products)
+
+
+__all__ = ["CASE_COLUMNS", "SIZING_KEYS", "SweepCase", "SweepResult", "case_mission",
+           "run_case", "run_sweep", "sweep_cases", "sweep_csv", "sweep_png", "write_sweep"]
