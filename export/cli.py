@@ -32,14 +32,14 @@ EXIT_CONVERGENCE = 3
 
 
 class _OneLineParser(argparse.ArgumentParser):
-    """A sub-command parser whose errors are one line on stderr (exit 2), no usage block."""
+    """A parser whose errors are one line on stderr (exit 2), no usage block."""
 
     def error(self, message: str):  # type: ignore[override]
         self.exit(EXIT_INPUT, f"{self.prog}: error: {message}\n")
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="balloon", description=(
+    p = _OneLineParser(prog="balloon", description=(
         "Structural design of zero-pressure natural-shape scientific balloons."))
     sub = p.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
 

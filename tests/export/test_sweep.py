@@ -1,0 +1,168 @@
+"""``balloon sweep``: rows equal single design runs, failures stay in their row, bad arguments."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from PIL import Image
+
+from export.cli import EXIT_INPUT, main
+from export.mission import load_mission
+from export.sweep import SIZING_KEYS, run_sweep, sweep_cases
+from tests.helpers import LIGHT, assert_one_line
+
+
+def edited_light(folder: Path, mass: float, altitude: float, areal_density: float) -> Path:
+    """The light example with three values replaced, checked by loading it back."""
+    text = LIGHT.read_text()
+    for key, value in (("mass", mass), ("altitude", altitude), ("areal_density", areal_density)):
+        text, n = re.subn(rf"(?m)^{key} = \S+", f"{key} = {value!r}", text)
+        assert n == 1, key
+    path = folder / f"light-{mass:g}-{altitude:g}-{areal_density:g}.toml"
+    path.write_text(text)
+    m = load_mission(path)
+    assert (m.payload.mass, m.float.altitude, m.envelope.areal_density) == (
+        mass, altitude, areal_density)
+    return path
+
+
+def read_rows(path: Path) -> list[dict[str, str]]:
+    with path.open(newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+@pytest.fixture(scope="module")
+def swept(tmp_path_factory):
+    """One CLI sweep on two processes, in a fresh process with stderr not a terminal.
+
+    The 0.1 g payload cannot be sized (Sigma far beyond the solver's range).
+    """
+    out = tmp_path_factory.mktemp("sweep")
+    proc = subprocess.run(
+        [sys.executable, "-m", "export.cli", "sweep", str(LIGHT), "--payload", "0.0001", "60",
+         "150", "--altitude", "27000", "32000", "--areal-density", "0.012", "0.02",
+         "--jobs", "2", "--out", str(out)], capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    return out, proc
+
+
+def test_rows_equal_single_design_runs(swept, tmp_path):
+    out, _ = swept
+    rows = read_rows(out / "sweep.csv")
+    assert len(rows) == 3 * 2 * 2
+    for mass, alt, film in ((60.0, 32000.0, 0.012), (150.0, 27000.0, 0.02)):
+        design_dir = tmp_path / f"d-{mass:g}"
+        assert main(["design", str(edited_light(tmp_path, mass, alt, film)), "--out",
+                     str(design_dir), "--quiet"]) == 0
+        summary = json.loads((design_dir / "summary.json").read_text())
+        row = next(r for r in rows if (float(r["payload_kg"]), float(r["float_altitude_m"]),
+                                       float(r["areal_density_kg_m2"])) == (mass, alt, film))
+        assert row["error"] == ""
+        for key in SIZING_KEYS:
+            expected = summary.get(key, summary["film_mass_kg"] if key == "envelope_mass_kg"
+                                   else None)
+            assert expected is not None, key
+            # Shortest round-trip floats in both files: equal to the last bit.
+            assert type(expected)(row[key]) == expected, (key, row[key], expected)
+
+
+def test_a_failing_case_keeps_its_row_and_the_others_go_on(swept):
+    out, proc = swept
+    rows = read_rows(out / "sweep.csv")
+    bad = [r for r in rows if r["error"]]
+    assert [float(r["payload_kg"]) for r in bad] == [0.0001] * 4
+    for r in bad:
+        assert "Sigma" in r["error"] and "out of range" in r["error"]
+        assert "\n" not in r["error"] and r["volume_m3"] == ""
+    good = [r for r in rows if not r["error"]]
+    assert len(good) == 8 and all(float(r["volume_m3"]) > 0 for r in good)
+    assert [int(r["case"]) for r in rows] == list(range(12))
+    assert "4 could not be sized" in proc.stdout
+
+
+def test_no_progress_bar_when_stderr_is_not_a_terminal(swept):
+    assert swept[1].stderr == ""
+
+
+def test_sweep_png_is_a_figure(swept):
+    with Image.open(swept[0] / "sweep.png") as im:
+        im.verify()
+        assert im.format == "PNG" and im.size[0] > 800
+
+
+def test_rows_do_not_depend_on_the_process_count(swept, tmp_path):
+    out, _ = swept
+    code = main(["sweep", str(LIGHT), "--payload", "0.0001", "60", "150", "--altitude", "27000",
+                 "32000", "--areal-density", "0.012", "0.02", "--jobs", "1", "--out",
+                 str(tmp_path), "--quiet"])
+    assert code == 0
+    assert (tmp_path / "sweep.csv").read_bytes() == (out / "sweep.csv").read_bytes()
+
+
+def test_an_unexpected_error_stays_in_its_row(monkeypatch):
+    import export.job as job
+
+    real = job.design_mission
+
+    def flaky(mission, progress=None):
+        if mission.payload.mass == 70.0:
+            raise RuntimeError("disk on fire\nsecond line")
+        return real(mission, progress)
+
+    monkeypatch.setattr(job, "design_mission", flaky)
+    result = run_sweep(load_mission(LIGHT), sweep_cases([70.0, 80.0], [30000.0], [0.016]),
+                       jobs=1)
+    assert result.rows[0]["error"] == "RuntimeError: disk on fire"
+    assert result.rows[1]["error"] == "" and result.rows[1]["volume_m3"] > 0
+    assert result.failed == 1
+
+
+BAD = [
+    (["--payload", "-5", "--altitude", "30000"], ["--payload = -5.0", "allowed range (0, inf)"]),
+    (["--payload", "100", "--altitude", "90000"], ["--altitude = 90000.0", "(0, 86000]"]),
+    (["--payload", "100", "--altitude", "30000", "--areal-density", "0"],
+     ["--areal-density = 0.0", "(0, inf)"]),
+    (["--payload", "abc", "--altitude", "30000"], ["--payload = 'abc' is not a number"]),
+    (["--payload", "100", "--altitude", "30000", "--jobs", "0"], ["--jobs = 0.0", "[1, 256]"]),
+    (["--payload", "100", "--altitude", "30000", "--jobs", "1.5"], ["--jobs = '1.5'",
+                                                                    "whole number"]),
+    (["--payload", "100", "--altitude", "30000", "--bogus"], ["unrecognized arguments: --bogus"]),
+    (["--altitude", "30000"], ["required", "--payload"]),
+]
+
+
+@pytest.mark.parametrize(("args", "words"), BAD, ids=lambda a: " ".join(a) if
+                         isinstance(a, list) and a and a[0].startswith("-") else None)
+def test_bad_arguments_exit_2_with_one_line(args, words, tmp_path, capsys):
+    out = tmp_path / "out"
+    try:
+        code = main(["sweep", str(LIGHT), *args, "--out", str(out)])
+    except SystemExit as exc:  # argparse's own errors
+        code = exc.code
+    assert_one_line(code, capsys.readouterr().err, EXIT_INPUT, *words)
+    assert not out.exists()
+
+
+def test_a_mission_that_fixes_the_buoyancy_cannot_sweep_altitude(tmp_path, capsys):
+    path = tmp_path / "fixed.toml"
+    path.write_text(LIGHT.read_text().replace("# specific_buoyancy = 0.1556",
+                                              "specific_buoyancy = 0.1556"))
+    code = main(["sweep", str(path), "--payload", "100", "--altitude", "30000", "--out",
+                 str(tmp_path / "out")])
+    assert_one_line(code, capsys.readouterr().err, EXIT_INPUT, "float.specific_buoyancy")
+    assert not (tmp_path / "out").exists()
+
+
+def test_sweep_csv_has_one_header_and_no_nan(swept):
+    text = (swept[0] / "sweep.csv").read_text()
+    assert "nan" not in text.lower() and "inf" not in text.lower()
+    header = next(csv.reader(io.StringIO(text)))
+    assert header[:4] == ["case", "payload_kg", "float_altitude_m", "areal_density_kg_m2"]
+    assert header[-1] == "error" and set(SIZING_KEYS) <= set(header)
