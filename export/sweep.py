@@ -253,7 +253,8 @@ def sweep_png(result: SweepResult, title: str = "") -> bytes:
         ax.set_xscale("log")
         ax.set_yscale("log")
         for axis in (ax.xaxis, ax.yaxis):  # plain numbers, not 6 x 10^1
-            axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.6g}"))
+            axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.0f}" if v >= 1
+                                                   else f"{v:g}"))
             axis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
         ax.set_xlabel("payload (kg)")
         ax.set_ylabel(label)

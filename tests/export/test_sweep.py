@@ -166,3 +166,24 @@ def test_sweep_csv_has_one_header_and_no_nan(swept):
     header = next(csv.reader(io.StringIO(text)))
     assert header[:4] == ["case", "payload_kg", "float_altitude_m", "areal_density_kg_m2"]
     assert header[-1] == "error" and set(SIZING_KEYS) <= set(header)
+
+
+def test_sizing_chart_example_rows_balance_lift(tmp_path):
+    """examples/sizing_chart.py on a subset: every row lifts payload + film at its altitude."""
+    import importlib.util
+
+    from tests import atm1976
+    from tests.helpers import EXAMPLES
+
+    spec = importlib.util.spec_from_file_location("sizing_chart", EXAMPLES / "sizing_chart.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    out = module.sizing_chart(tmp_path / "chart", payloads=(80, 800), altitudes=(28000, 38000),
+                              films=(0.011, 0.023), jobs=2)
+    rows = read_rows(out / "sweep.csv")
+    assert len(rows) == 8 and not any(r["error"] for r in rows)
+    for r in rows:
+        b = atm1976.buoyancy(float(r["float_altitude_m"]), 4.002602e-3)
+        weight = (float(r["payload_kg"]) + float(r["film_mass_kg"])) * 9.80665
+        assert b * float(r["volume_m3"]) == pytest.approx(weight, rel=1e-8), r
+    assert (out / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -1,0 +1,101 @@
+"""Trade-study throughput: ``balloon sweep`` cases per second per core, and the parallel speed-up.
+
+Two measurements on the light example mission (16 ascent altitudes):
+
+- a 200-case sweep (10 payloads x 5 float altitudes x 4 films) on every core:
+  cases per second per core;
+- a 40-case sweep on ``--jobs 1`` (in this process) and ``--jobs 2`` (two
+  worker processes), alternated ``repeat`` times: the ratio of the medians.
+
+The first case is solved once beforehand, so the one-time import and CasADi
+build are not in the figures (forked workers inherit them). The load
+average is printed with the figures: other processes on the machine take
+cores from the pool and shrink the speed-up.
+
+Usage::
+
+    python -m benchmarks.sweep [--repeat 3] [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from typing import Any
+
+import numpy as np
+
+from export.mission import load_mission
+from export.sweep import run_sweep, sweep_cases
+
+from .common import environment, environment_line, load_average, markdown_table, time_call
+
+MISSION = os.path.join(os.path.dirname(__file__), os.pardir, "examples", "light.toml")
+
+
+def _cases(n_payloads: int, n_altitudes: int, n_films: int):
+    payloads = np.geomspace(30.0, 3000.0, n_payloads).round(3).tolist()
+    altitudes = np.linspace(24000.0, 40000.0, n_altitudes).tolist()
+    films = np.linspace(0.010, 0.025, n_films).round(5).tolist()
+    return sweep_cases(payloads, altitudes, films)
+
+
+def run(repeat: int = 3, quick: bool = False) -> dict[str, Any]:
+    """Time the sweeps; return the figures."""
+    mission = load_mission(MISSION)
+    cores = os.cpu_count() or 1
+    big = _cases(2, 2, 2) if quick else _cases(10, 5, 4)
+    small = _cases(2, 2, 1) if quick else _cases(5, 4, 2)
+    run_sweep(mission, small[:1], jobs=1)  # warm: imports and CasADi build
+    load_before = load_average()
+    whole = time_call(lambda: run_sweep(mission, big, jobs=cores), 1)
+    t1, t2 = [], []
+    for _ in range(max(1, repeat)):
+        t1.append(time_call(lambda: run_sweep(mission, small, jobs=1)).times[0])
+        t2.append(time_call(lambda: run_sweep(mission, small, jobs=2)).times[0])
+    s1, s2 = float(np.median(t1)), float(np.median(t2))
+    failed = whole.result.failed
+    return {
+        "cores": cores, "cases": len(big), "failed": failed, "sweep_s": whole.median,
+        "cases_per_s_per_core": len(big) / whole.median / cores,
+        "speedup_cases": len(small), "jobs1_s": s1, "jobs2_s": s2, "speedup": s1 / s2,
+        "jobs1_times": t1, "jobs2_times": t2, "load_before": load_before,
+        "load_after": load_average(), "environment": environment(),
+    }
+
+
+def report(r: dict[str, Any]) -> str:
+    rows = [
+        [f"{r['cases']}-case sweep on {r['cores']} cores", r["sweep_s"],
+         r["cases_per_s_per_core"], f"{r['failed']} failed"],
+        [f"{r['speedup_cases']} cases, --jobs 1 (median)", r["jobs1_s"],
+         r["speedup_cases"] / r["jobs1_s"], ""],
+        [f"{r['speedup_cases']} cases, --jobs 2 (median)", r["jobs2_s"],
+         r["speedup_cases"] / r["jobs2_s"] / 2, f"speed-up {r['speedup']:.2f}x"],
+    ]
+    load = " / ".join("n/a" if x is None else " ".join(f"{v:.2f}" for v in x)
+                      for x in (r["load_before"], r["load_after"]))
+    return "\n".join([
+        "## Sweep throughput",
+        "",
+        f"{environment_line(r['environment'])}; load average before / after: {load}.",
+        "",
+        markdown_table(["what", "seconds", "cases/s/core", "note"], rows),
+        "",
+        "jobs 1 times: " + ", ".join(f"{t:.2f}" for t in r["jobs1_times"])
+        + "; jobs 2 times: " + ", ".join(f"{t:.2f}" for t in r["jobs2_times"]),
+    ])
+
+
+def main(argv: list[str] | None = None) -> dict[str, Any]:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--quick", action="store_true", help="tiny sweeps, one repeat")
+    args = parser.parse_args(argv)
+    result = run(repeat=1 if args.quick else args.repeat, quick=args.quick)
+    print(report(result))
+    return result
+
+
+if __name__ == "__main__":
+    main()
