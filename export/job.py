@@ -125,14 +125,9 @@ def cut_mission_gores(mission: Mission, balloon: SizedBalloon) -> GorePattern:
                          areal_density=mission.envelope.areal_density)
     except InputError as exc:
         # Name the value as the mission file does ([gores] section).
-        text = str(exc)
-        if text.split(" ", 1)[0] in _GORE_KEYS:
-            raise InputError(f"gores.{text}") from None
+        if exc.key in type(g).model_fields:
+            raise InputError(f"gores.{exc}", key=f"gores.{exc.key}") from None
         raise
-
-
-_GORE_KEYS = ("count", "film_width", "seam_allowance", "base_fitting_radius",
-              "apex_fitting_radius", "width", "station_spacing")
 
 
 @dataclass(frozen=True)
@@ -150,16 +145,11 @@ class MissionDesign:
     summary: dict = field(repr=False)
 
 
-def mission_free_lift(mission: Mission) -> float:
-    """``ascent.free_lift`` of a mission (0 when the schema has no such key)."""
-    return float(getattr(mission.ascent, "free_lift", 0.0))
-
-
 def design_mission(mission: Mission,
                    progress: Callable[[int], None] | None = None) -> MissionDesign:
     """Size, solve the ascent, cut the gores and tabulate the loads of a mission (no files)."""
     balloon = size_mission(mission)
-    lift = free_lift(balloon, mission_free_lift(mission), mission.ascent.launch_altitude)
+    lift = free_lift(balloon, mission.ascent.free_lift, mission.ascent.launch_altitude)
     states = ascent_states(balloon, mission.ascent_altitudes(), progress,
                            full_altitude=lift.full_altitude)
     gores = cut_mission_gores(mission, balloon)

@@ -32,7 +32,7 @@ import numpy as np
 from envelope.errors import InputError
 from envelope.validate import check_int, check_real
 
-from .mission import Mission, parse_mission
+from .mission import Mission
 
 #: The case's own inputs, first in each row.
 CASE_COLUMNS = ("case", "payload_kg", "float_altitude_m", "areal_density_kg_m2")
@@ -105,27 +105,19 @@ def sweep_cases(payloads: Sequence[float], altitudes: Sequence[float],
                  for i, (m, h, w) in enumerate(itertools.product(ms, hs, ws)))
 
 
-def _mission_data(mission: Mission) -> dict[str, Any]:
-    """The mission as the nested dict of its file's keys."""
-    return mission.to_dict()
-
-
-def case_mission(data: Mapping[str, Any], case: SweepCase) -> Mission:
-    """The mission of one case: the file's keys with the case's three values."""
-    d = {k: (dict(v) if isinstance(v, Mapping) else v) for k, v in data.items()}
-    d.setdefault("payload", {})["mass"] = case.payload
-    d.setdefault("float", {})["altitude"] = case.altitude
-    d.setdefault("envelope", {})["areal_density"] = case.areal_density
-    return parse_mission(d, source="<sweep case>", default_name=str(d.get("name", "sweep")))
+def case_mission(mission: Mission, case: SweepCase) -> Mission:
+    """The mission of one case: the file's keys with the case's three values, checked."""
+    return mission.with_values(payload__mass=case.payload, float__altitude=case.altitude,
+                               envelope__areal_density=case.areal_density)
 
 
 def _one_line(exc: BaseException) -> str:
     text = str(exc).strip().splitlines()
     first = text[0] if text else type(exc).__name__
-    return first.removeprefix("<sweep case>: ")
+    return first.removeprefix("<mission>: ")
 
 
-def run_case(data: Mapping[str, Any], case: SweepCase) -> dict[str, Any]:
+def run_case(mission: Mission, case: SweepCase) -> dict[str, Any]:
     """Size one case: its row (summary values, ``error`` empty) or its one-line error."""
     from envelope.errors import BalloonError
 
@@ -135,7 +127,7 @@ def run_case(data: Mapping[str, Any], case: SweepCase) -> dict[str, Any]:
                            "float_altitude_m": case.altitude,
                            "areal_density_kg_m2": case.areal_density, "error": ""}
     try:
-        summary = design_mission(case_mission(data, case)).summary
+        summary = design_mission(case_mission(mission, case)).summary
     except BalloonError as exc:
         row["error"] = _one_line(exc)
         return row
@@ -150,8 +142,8 @@ def run_case(data: Mapping[str, Any], case: SweepCase) -> dict[str, Any]:
     return row
 
 
-def _run_chunk(data: Mapping[str, Any], cases: Sequence[SweepCase]) -> list[dict[str, Any]]:
-    return [run_case(data, c) for c in cases]
+def _run_chunk(mission: Mission, cases: Sequence[SweepCase]) -> list[dict[str, Any]]:
+    return [run_case(mission, c) for c in cases]
 
 
 def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = None,
@@ -174,12 +166,11 @@ def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = N
     from . import job  # noqa: F401 - imported once here, inherited by forked workers
 
     n_jobs = (os.cpu_count() or 1) if jobs is None else check_int("--jobs", jobs, 1, 256)
-    data = _mission_data(mission)
     rows: list[dict[str, Any] | None] = [None] * len(cases)
     done = 0
     if n_jobs == 1 or len(cases) <= 1:
         for c in cases:
-            rows[c.index] = run_case(data, c)
+            rows[c.index] = run_case(mission, c)
             done += 1
             if progress:
                 progress(done)
@@ -188,7 +179,7 @@ def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = N
         size = max(1, min(8, len(cases) // (4 * n_jobs)))
         chunks = [cases[i:i + size] for i in range(0, len(cases), size)]
         with ProcessPoolExecutor(max_workers=min(n_jobs, len(chunks))) as pool:
-            futures = [pool.submit(_run_chunk, data, chunk) for chunk in chunks]
+            futures = [pool.submit(_run_chunk, mission, chunk) for chunk in chunks]
             for fut in as_completed(futures):
                 for row in fut.result():
                     rows[row["case"]] = row

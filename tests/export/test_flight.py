@@ -24,9 +24,7 @@ NEW_KEYS = ("free_lift", "full_altitude_m", "launch_gas_volume_m3", "launch_gas_
 
 def light_with_free_lift(f: float):
     mission = load_mission(LIGHT)
-    if f:
-        object.__setattr__(mission.ascent, "free_lift", f)
-    return mission
+    return mission.with_values(ascent__free_lift=f) if f else mission
 
 
 @pytest.fixture(scope="module")
