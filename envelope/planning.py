@@ -148,7 +148,7 @@ def free_lift(balloon: SizedBalloon, free_lift: float = 0.0,
         raise InputError(
             f"ascent.free_lift = {f!r} is out of range; allowed range [0, {max(f_max, 0.0):.4g}] "
             f"for this mission: more launch gas would not fit the balloon at the launch "
-            f"altitude {h0:g} m")
+            f"altitude {h0:g} m", key="ascent.free_lift")
     if ratio <= 1.0:
         h_full = hf  # exactly float when f = 0 and there is no superheat
     else:

@@ -134,3 +134,19 @@ def test_performance_csv_lift_balance(request, which):
     payloads = [float(r["payload_kg"]) for r in rows]
     assert min(payloads) < 0.5 * mission.payload.mass < 1.2 * mission.payload.mass < max(
         payloads)
+
+
+def test_free_lift_that_does_not_fit_exits_2_and_writes_nothing(tmp_path, capsys):
+    from export.cli import EXIT_INPUT, main
+    from tests.helpers import assert_one_line
+
+    text = LIGHT.read_text().replace("altitude = 30000.0", "altitude = 4000.0")
+    text = text.replace("[ascent]\n", "[ascent]\nfree_lift = 0.8\n")
+    path = tmp_path / "low.toml"
+    path.write_text(text)
+    assert load_mission(path).ascent.free_lift == 0.8
+    out = tmp_path / "out"
+    code = main(["design", str(path), "--out", str(out)])
+    assert_one_line(code, capsys.readouterr().err, EXIT_INPUT, "ascent.free_lift = 0.8",
+                    "allowed range [0, 0.49")
+    assert not out.exists()
