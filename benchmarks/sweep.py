@@ -8,9 +8,12 @@ Two measurements on the light example mission (16 ascent altitudes):
   worker processes), alternated ``repeat`` times: the ratio of the medians.
 
 The first case is solved once beforehand, so the one-time import and CasADi
-build are not in the figures (forked workers inherit them). The load
-average is printed with the figures: other processes on the machine take
-cores from the pool and shrink the speed-up.
+build are not in the figures (forked workers inherit them). Other processes
+on the machine take cores from the pool and shrink the speed-up, so each
+repeat also times a control: a pure-Python loop, 8 equal pieces, on one
+process and on a pool of two. Its ratio is the parallelism the machine gave
+at that moment (about 2 on an idle 2-core machine); the load average is
+printed too.
 
 Usage::
 
@@ -21,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import os
+from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -40,6 +44,22 @@ def _cases(n_payloads: int, n_altitudes: int, n_films: int):
     return sweep_cases(payloads, altitudes, films)
 
 
+def _spin(n: int) -> int:
+    """CPU work with no I/O and no shared state: the control of the speed-up."""
+    x = 0
+    for i in range(n):
+        x += i
+    return x
+
+
+def _control(pieces: int = 8, n: int = 2_000_000) -> float:
+    """Time of ``pieces`` spins on one process over their time on a pool of two."""
+    one = time_call(lambda: [_spin(n) for _ in range(pieces)]).times[0]
+    with ProcessPoolExecutor(2) as pool:
+        two = time_call(lambda: list(pool.map(_spin, [n] * pieces))).times[0]
+    return one / two
+
+
 def run(repeat: int = 3, quick: bool = False) -> dict[str, Any]:
     """Time the sweeps; return the figures."""
     mission = load_mission(MISSION)
@@ -49,17 +69,19 @@ def run(repeat: int = 3, quick: bool = False) -> dict[str, Any]:
     run_sweep(mission, small[:1], jobs=1)  # warm: imports and CasADi build
     load_before = load_average()
     whole = time_call(lambda: run_sweep(mission, big, jobs=cores), 1)
-    t1, t2 = [], []
+    t1, t2, ctl = [], [], []
     for _ in range(max(1, repeat)):
         t1.append(time_call(lambda: run_sweep(mission, small, jobs=1)).times[0])
         t2.append(time_call(lambda: run_sweep(mission, small, jobs=2)).times[0])
+        ctl.append(_control(4 if quick else 8))
     s1, s2 = float(np.median(t1)), float(np.median(t2))
     failed = whole.result.failed
     return {
         "cores": cores, "cases": len(big), "failed": failed, "sweep_s": whole.median,
         "cases_per_s_per_core": len(big) / whole.median / cores,
         "speedup_cases": len(small), "jobs1_s": s1, "jobs2_s": s2, "speedup": s1 / s2,
-        "jobs1_times": t1, "jobs2_times": t2, "load_before": load_before,
+        "jobs1_times": t1, "jobs2_times": t2, "control": float(np.median(ctl)),
+        "control_runs": ctl, "load_before": load_before,
         "load_after": load_average(), "environment": environment(),
     }
 
@@ -72,6 +94,8 @@ def report(r: dict[str, Any]) -> str:
          r["speedup_cases"] / r["jobs1_s"], ""],
         [f"{r['speedup_cases']} cases, --jobs 2 (median)", r["jobs2_s"],
          r["speedup_cases"] / r["jobs2_s"] / 2, f"speed-up {r['speedup']:.2f}x"],
+        ["control: CPU loop, pool of 2 against 1 process", "", "",
+         f"speed-up {r['control']:.2f}x"],
     ]
     load = " / ".join("n/a" if x is None else " ".join(f"{v:.2f}" for v in x)
                       for x in (r["load_before"], r["load_after"]))
@@ -83,7 +107,8 @@ def report(r: dict[str, Any]) -> str:
         markdown_table(["what", "seconds", "cases/s/core", "note"], rows),
         "",
         "jobs 1 times: " + ", ".join(f"{t:.2f}" for t in r["jobs1_times"])
-        + "; jobs 2 times: " + ", ".join(f"{t:.2f}" for t in r["jobs2_times"]),
+        + "; jobs 2 times: " + ", ".join(f"{t:.2f}" for t in r["jobs2_times"])
+        + "; control speed-ups: " + ", ".join(f"{c:.2f}" for c in r["control_runs"]),
     ])
 
 

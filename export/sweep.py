@@ -117,15 +117,19 @@ def _one_line(exc: BaseException) -> str:
     return first.removeprefix("<mission>: ")
 
 
+def _failed(case: SweepCase, error: str = "") -> dict[str, Any]:
+    """The row of a case before (or without) its figures."""
+    return {"case": case.index, "payload_kg": case.payload, "float_altitude_m": case.altitude,
+            "areal_density_kg_m2": case.areal_density, "error": error}
+
+
 def run_case(mission: Mission, case: SweepCase) -> dict[str, Any]:
     """Size one case: its row (summary values, ``error`` empty) or its one-line error."""
     from envelope.errors import BalloonError
 
     from .job import design_mission
 
-    row: dict[str, Any] = {"case": case.index, "payload_kg": case.payload,
-                           "float_altitude_m": case.altitude,
-                           "areal_density_kg_m2": case.areal_density, "error": ""}
+    row = _failed(case)
     try:
         summary = design_mission(case_mission(mission, case)).summary
     except BalloonError as exc:
@@ -166,11 +170,12 @@ def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = N
     from . import job  # noqa: F401 - imported once here, inherited by forked workers
 
     n_jobs = (os.cpu_count() or 1) if jobs is None else check_int("--jobs", jobs, 1, 256)
+    where = {c.index: i for i, c in enumerate(cases)}
     rows: list[dict[str, Any] | None] = [None] * len(cases)
     done = 0
     if n_jobs == 1 or len(cases) <= 1:
         for c in cases:
-            rows[c.index] = run_case(mission, c)
+            rows[where[c.index]] = run_case(mission, c)
             done += 1
             if progress:
                 progress(done)
@@ -179,10 +184,15 @@ def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = N
         size = max(1, min(8, len(cases) // (4 * n_jobs)))
         chunks = [cases[i:i + size] for i in range(0, len(cases), size)]
         with ProcessPoolExecutor(max_workers=min(n_jobs, len(chunks))) as pool:
-            futures = [pool.submit(_run_chunk, mission, chunk) for chunk in chunks]
+            futures = {pool.submit(_run_chunk, mission, chunk): chunk for chunk in chunks}
             for fut in as_completed(futures):
-                for row in fut.result():
-                    rows[row["case"]] = row
+                try:
+                    got = fut.result()
+                except Exception as exc:  # noqa: BLE001 - a worker died (killed, crashed)
+                    got = [_failed(c, f"worker process failed: {type(exc).__name__}: "
+                                      f"{_one_line(exc)}") for c in futures[fut]]
+                for row in got:
+                    rows[where[row["case"]]] = row
                     done += 1
                 if progress:
                     progress(done)

@@ -187,3 +187,28 @@ def test_sizing_chart_example_rows_balance_lift(tmp_path):
         weight = (float(r["payload_kg"]) + float(r["film_mass_kg"])) * 9.80665
         assert b * float(r["volume_m3"]) == pytest.approx(weight, rel=1e-8), r
     assert (out / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.skipif(__import__("multiprocessing").get_start_method() != "fork",
+                    reason="the patched function reaches the workers only by fork")
+def test_a_dead_worker_fails_its_cases_not_the_sweep(monkeypatch):
+    import os
+
+    import export.job as job
+
+    real = job.design_mission
+
+    def dies(mission, progress=None):
+        if mission.payload.mass == 70.0:
+            os._exit(3)  # a worker killed mid-case (out of memory, a crash in C)
+        return real(mission, progress)
+
+    monkeypatch.setattr(job, "design_mission", dies)
+    cases = sweep_cases([60.0, 70.0, 80.0], [30000.0], [0.016])
+    result = run_sweep(load_mission(LIGHT), cases, jobs=2)
+    assert [r["case"] for r in result.rows] == [0, 1, 2]
+    assert result.rows[1]["error"].startswith("worker process failed: BrokenProcessPool")
+    # The others either finished before the pool broke or carry the same one line.
+    for r in (result.rows[0], result.rows[2]):
+        assert r["error"] == "" and r["volume_m3"] > 0 or r["error"].startswith(
+            "worker process failed")
