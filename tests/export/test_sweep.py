@@ -212,3 +212,35 @@ def test_a_dead_worker_fails_its_cases_not_the_sweep(monkeypatch):
     for r in (result.rows[0], result.rows[2]):
         assert r["error"] == "" and r["volume_m3"] > 0 or r["error"].startswith(
             "worker process failed")
+
+
+def test_progress_bar_on_a_terminal(tmp_path):
+    import fcntl
+    import os
+    import pty
+    import struct
+    import termios
+
+    master, slave = pty.openpty()
+    # A new pseudo-terminal is 0 columns wide, where tqdm draws an empty bar.
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "export.cli", "sweep", str(LIGHT), "--payload", "60", "80",
+         "--altitude", "30000", "--jobs", "1", "--out", str(tmp_path)],
+        stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=slave)
+    os.close(slave)  # the child holds its copy
+    seen = b""
+    try:
+        while True:
+            try:
+                chunk = os.read(master, 4096)
+            except OSError:  # EIO: the child closed the terminal
+                break
+            if not chunk:
+                break
+            seen += chunk
+    finally:
+        os.close(master)
+        proc.communicate(timeout=300)
+    assert proc.returncode == 0
+    assert b"sweep cases" in seen and b"2/2" in seen
