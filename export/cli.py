@@ -234,6 +234,10 @@ def summary_text(result) -> str:
         f"at s = {s['max_tendon_load_s_m']:.2f} m",
         f"  {len(result.files)} files in {result.files[0].parent} ({result.seconds:.1f} s)",
     ]
+    if s.get("full_altitude_m", s["float_altitude_m"]) < s["float_altitude_m"]:
+        lines.insert(-1, f"  free lift {s['free_lift']:g}: launch gas "
+                         f"{s['launch_gas_mass_kg']:,.2f} kg, full at "
+                         f"{s['full_altitude_m']:,.0f} m, {s['vented_gas_mass_kg']:,.2f} kg vented")
     return "\n".join(lines)
 
 
