@@ -280,8 +280,11 @@ def performance_chart(balloon: SizedBalloon, *, envelope_mass: float | None = No
     v, gas, dt = balloon.volume, balloon.gas, balloon.superheat
     b_top = float(atmosphere.specific_buoyancy(atmosphere.ALTITUDE_MAX, gas, dt))
     heaviest = float(atmosphere.specific_buoyancy(h0, gas, dt)) * v / G0 - m_e
+    # A balloon designed for the top of the model (86 km) carries nothing lighter.
     lightest = max(frac * balloon.payload_mass, b_top * v / G0 - m_e)
-    if not 0.0 < lightest < balloon.payload_mass < heaviest:
+    if lightest >= balloon.payload_mass * (1.0 - 1e-9):  # equal to rounding: one point
+        lightest = balloon.payload_mass
+    if not 0.0 < lightest <= balloon.payload_mass < heaviest:
         raise InputError("the performance chart has no range of loads for this balloon "
                          f"(lightest {lightest:.4g} kg, heaviest {heaviest:.4g} kg)")
     loads = np.geomspace(lightest, heaviest, points)

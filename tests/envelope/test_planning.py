@@ -182,3 +182,14 @@ def test_performance_chart_lightest_load_bounded_by_the_atmosphere():
     assert chart.payload[0] > 0.05 * high.payload_mass
     assert chart.altitude[0] == 86000.0
     assert chart.payload.size >= 10
+
+
+def test_performance_chart_of_a_balloon_designed_for_the_top_of_the_model():
+    top = size_balloon(1000.0, 0.0005, float_altitude=86000.0)
+    chart = performance_chart(top)
+    assert chart.payload[0] == 1000.0 and chart.design_index == 0
+    assert chart.altitude[0] == 86000.0 and chart.payload.size >= 10
+    m_e = top.areal_density * top.area
+    for m, h in zip(chart.payload, chart.altitude, strict=True):
+        lift = atm1976.buoyancy(float(h), M_HE) * top.volume
+        assert lift == pytest.approx((m + m_e) * G, rel=1e-6)
