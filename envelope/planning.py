@@ -19,6 +19,8 @@ lighter, so the same weight needs more gas at launch: the balloon becomes
 full below float even at f = 0. Below ``h_full`` the ascent shapes have
 ``tau(h) = rho_air(h)/rho_air(h_full)``; from there to float tau = 1 and the
 balloon vents the excess gas.
+With a given ``float.specific_buoyancy`` (b_d at float only) the ascent
+follows the atmosphere alone: the ratio ``b_d/b_amb`` is taken as 1.
 
 Performance chart. The built balloon (design volume ``V``, envelope mass
 ``m_e``) floats where ``b(h)*V = (m + m_e)*g`` (to first order the volume at
@@ -28,6 +30,7 @@ atmosphere gives its float altitude against the suspended load ``m``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -100,9 +103,16 @@ class FreeLift:
 
 
 def _ambient_ratio(balloon: SizedBalloon) -> float:
-    """``b_d / b_amb(h_float)``: 1 exactly without superheat (the same evaluation)."""
-    b_amb = float(atmosphere.specific_buoyancy(balloon.float_altitude, balloon.gas, 0.0))
-    return balloon.specific_buoyancy / b_amb
+    """``b_d / b_amb(h_float)``: 1 exactly without superheat (the same evaluation).
+
+    A given ``float.specific_buoyancy`` fixes b_d at float only; the ascent
+    follows the atmosphere (SPEC section 3), so the ratio is then 1 too.
+    """
+    hf, gas = balloon.float_altitude, balloon.gas
+    b_atm = float(atmosphere.specific_buoyancy(hf, gas, balloon.superheat))
+    if balloon.specific_buoyancy != b_atm:
+        return 1.0
+    return b_atm / float(atmosphere.specific_buoyancy(hf, gas, 0.0))
 
 
 def free_lift(balloon: SizedBalloon, free_lift: float = 0.0,
@@ -130,9 +140,12 @@ def free_lift(balloon: SizedBalloon, free_lift: float = 0.0,
 
     Notes
     -----
-    With a given ``float.specific_buoyancy`` lower than the ambient-gas value
-    at the float altitude, the launch gas at ambient temperature would not
-    fill the balloon at float; the full altitude is then the float altitude.
+    With a given ``float.specific_buoyancy`` the weight is ``b_d*V`` but the
+    ascent follows the atmosphere alone: the launch gas is ``(1 + f)`` times
+    the gas that fills the design volume at float at ambient temperature, and
+    ``rho_air(h_full) = (1 + f)*rho_air(h_float)`` (f = 0 is then exactly the
+    ascent without free lift, as for no superheat). Its lift is ``(1 + f)``
+    times the atmosphere's ``b_amb(h_float)*V``, not ``b_d*V``.
     """
     if balloon.float_altitude is None:
         raise InputError("free lift needs the float altitude of the balloon")
@@ -144,19 +157,20 @@ def free_lift(balloon: SizedBalloon, free_lift: float = 0.0,
     rho_full = ratio * rho_float
     rho_launch = float(atmosphere.air_density(h0))
     if rho_full > rho_launch:
-        f_max = rho_launch / (_ambient_ratio(balloon) * rho_float) - 1.0
+        # Rounded down, so that the largest value printed is allowed.
+        f_max = math.floor(1e4 * (rho_launch / (_ambient_ratio(balloon) * rho_float) - 1.0)) / 1e4
         raise InputError(
-            f"ascent.free_lift = {f!r} is out of range; allowed range [0, {max(f_max, 0.0):.4g}] "
+            f"ascent.free_lift = {f!r} is out of range; allowed range [0, {max(f_max, 0.0):g}] "
             f"for this mission: more launch gas would not fit the balloon at the launch "
             f"altitude {h0:g} m", key="ascent.free_lift")
-    if ratio <= 1.0:
+    if ratio == 1.0:
         h_full = hf  # exactly float when f = 0 and there is no superheat
     else:
         h_full = brentq(lambda h: float(atmosphere.air_density(h)) - rho_full, h0, hf,
                         xtol=ALTITUDE_XTOL)
     volume = balloon.volume
     gas_float_ambient = float(atmosphere.gas_density(hf, balloon.gas, 0.0))
-    m_launch = max(ratio, 1.0) * gas_float_ambient * volume
+    m_launch = ratio * gas_float_ambient * volume
     rho_gas_launch = float(atmosphere.gas_density(h0, balloon.gas, 0.0))
     v_launch = m_launch / rho_gas_launch
     lift = G0 * (rho_launch - rho_gas_launch) * v_launch

@@ -124,11 +124,12 @@ def test_free_lift_that_does_not_fit_names_the_largest():
     with pytest.raises(InputError, match=r"ascent.free_lift = 1.0 is out of range; allowed "
                                          r"range \[0, ") as exc:
         free_lift(low, 1.0)
-    # The largest free lift fills the balloon at the launch site: rho(0) = (1+f) rho(h_float).
+    # The largest free lift fills the balloon at the launch site: rho(0) = (1+f) rho(h_float),
+    # printed rounded down to 4 decimals so that the value shown is allowed.
     f_max = float(str(exc.value).split("[0, ")[1].split("]")[0])
-    assert f_max == pytest.approx(atm1976.density(0.0) / atm1976.density(4000.0) - 1.0, rel=2e-4)
-    fl = free_lift(low, f_max * 0.999)
-    assert 0.0 < fl.full_altitude < 20.0
+    exact = atm1976.density(0.0) / atm1976.density(4000.0) - 1.0
+    assert exact - 1e-4 < f_max <= exact
+    assert 0.0 < free_lift(low, f_max).full_altitude < 2.0
 
 
 @pytest.mark.parametrize("bad", [-0.1, 1.5, math.nan, "0.1"])
@@ -193,3 +194,14 @@ def test_performance_chart_of_a_balloon_designed_for_the_top_of_the_model():
     for m, h in zip(chart.payload, chart.altitude, strict=True):
         lift = atm1976.buoyancy(float(h), M_HE) * top.volume
         assert lift == pytest.approx((m + m_e) * G, rel=1e-6)
+
+
+def test_given_specific_buoyancy_keeps_the_ascent_on_the_atmosphere():
+    # b_d fixed at float (the heavy example's 0.04916 N/m^3): the ascent follows the atmosphere.
+    fixed = size_balloon(2500.0, 0.0378, float_altitude=37200.0, specific_buoyancy=0.04916)
+    assert free_lift(fixed, 0.0).full_altitude == 37200.0
+    fl = free_lift(fixed, 0.12)
+    assert atm1976.density(fl.full_altitude) == pytest.approx(1.12 * atm1976.density(37200.0),
+                                                              rel=1e-9)
+    ambient_float_gas = atm1976.density(37200.0) * M_HE / M_AIR * fixed.volume
+    assert fl.launch_gas_mass == pytest.approx(1.12 * ambient_float_gas, rel=1e-9)
