@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
+import time
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
@@ -60,6 +62,20 @@ def _control(pieces: int = 8, n: int = 2_000_000) -> float:
     return one / two
 
 
+def _cpu_seconds() -> float:
+    """CPU time of this process plus its finished (reaped) children, s."""
+    me = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def _timed(fn) -> tuple[float, float]:
+    """Wall and CPU seconds (this process and the workers it reaped) of ``fn()``."""
+    c0, t0 = _cpu_seconds(), time.perf_counter()
+    fn()
+    return time.perf_counter() - t0, _cpu_seconds() - c0
+
+
 def run(repeat: int = 3, quick: bool = False) -> dict[str, Any]:
     """Time the sweeps; return the figures."""
     mission = load_mission(MISSION)
@@ -69,18 +85,28 @@ def run(repeat: int = 3, quick: bool = False) -> dict[str, Any]:
     run_sweep(mission, small[:1], jobs=1)  # warm: imports and CasADi build
     load_before = load_average()
     whole = time_call(lambda: run_sweep(mission, big, jobs=cores), 1)
-    t1, t2, ctl = [], [], []
+    t1, t2, c1, c2, ctl = [], [], [], [], []
     for _ in range(max(1, repeat)):
-        t1.append(time_call(lambda: run_sweep(mission, small, jobs=1)).times[0])
-        t2.append(time_call(lambda: run_sweep(mission, small, jobs=2)).times[0])
+        wall, cpu = _timed(lambda: run_sweep(mission, small, jobs=1))
+        t1.append(wall)
+        c1.append(cpu)
+        wall, cpu = _timed(lambda: run_sweep(mission, small, jobs=2))
+        t2.append(wall)
+        c2.append(cpu)
         ctl.append(_control(4 if quick else 8))
     s1, s2 = float(np.median(t1)), float(np.median(t2))
+    cpu1, cpu2 = float(np.median(c1)), float(np.median(c2))
     failed = whole.result.failed
     return {
         "cores": cores, "cases": len(big), "failed": failed, "sweep_s": whole.median,
         "cases_per_s_per_core": len(big) / whole.median / cores,
         "speedup_cases": len(small), "jobs1_s": s1, "jobs2_s": s2, "speedup": s1 / s2,
         "jobs1_times": t1, "jobs2_times": t2, "control": float(np.median(ctl)),
+        "jobs1_cpu_s": cpu1, "jobs2_cpu_s": cpu2,
+        # The fastest runs: the moments the machine left both cores to the sweep.
+        "speedup_best": min(t1) / min(t2),
+        # With two free cores the pool's wall time would be its CPU time over 2.
+        "speedup_if_idle": 2.0 * cpu1 / cpu2,
         "control_runs": ctl, "load_before": load_before,
         "load_after": load_average(), "environment": environment(),
     }
@@ -93,9 +119,13 @@ def report(r: dict[str, Any]) -> str:
         [f"{r['speedup_cases']} cases, --jobs 1 (median)", r["jobs1_s"],
          r["speedup_cases"] / r["jobs1_s"], ""],
         [f"{r['speedup_cases']} cases, --jobs 2 (median)", r["jobs2_s"],
-         r["speedup_cases"] / r["jobs2_s"] / 2, f"speed-up {r['speedup']:.2f}x"],
+         r["speedup_cases"] / r["jobs2_s"] / 2,
+         f"speed-up {r['speedup']:.2f}x (fastest runs {r['speedup_best']:.2f}x)"],
         ["control: CPU loop, pool of 2 against 1 process", "", "",
          f"speed-up {r['control']:.2f}x"],
+        [f"CPU seconds for the {r['speedup_cases']} cases, jobs 1 / jobs 2",
+         f"{r['jobs1_cpu_s']:.2f} / {r['jobs2_cpu_s']:.2f}", "",
+         f"2 x CPU ratio {r['speedup_if_idle']:.2f}x"],
     ]
     load = " / ".join("n/a" if x is None else " ".join(f"{v:.2f}" for v in x)
                       for x in (r["load_before"], r["load_after"]))
