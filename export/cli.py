@@ -213,7 +213,8 @@ def _sweep(args: argparse.Namespace) -> int:
             bar.close()
     files = write_sweep(result, args.out, mission.name)
     if not args.quiet:
-        print(f"{mission.name}: {len(result.rows)} cases, {result.failed} could not be "
+        n = len(result.rows)
+        print(f"{mission.name}: {n} case{'s' if n != 1 else ''}, {result.failed} could not be "
               f"sized; {', '.join(str(f) for f in files)}")
     return 0
 

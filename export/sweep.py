@@ -260,7 +260,11 @@ def sweep_png(result: SweepResult, title: str = "") -> bytes:
         ax.set_xlabel("payload (kg)")
         ax.set_ylabel(label)
         ax.grid(True, which="both", lw=0.3)
-    axes[0].legend(fontsize=7, title="float altitude", title_fontsize=7)
+    if ok:
+        axes[0].legend(fontsize=7, title="float altitude", title_fontsize=7)
+    else:
+        for ax in axes:
+            ax.text(0.5, 0.5, "no case could be sized", ha="center", transform=ax.transAxes)
     failed = f", {result.failed} cases could not be sized" if result.failed else ""
     fig.suptitle(f"Sizing chart{': ' + title if title else ''} ({len(result.rows)} cases"
                  f"{failed})")

@@ -244,3 +244,19 @@ def test_progress_bar_on_a_terminal(tmp_path):
         proc.communicate(timeout=300)
     assert proc.returncode == 0
     assert b"sweep cases" in seen and b"2/2" in seen
+
+
+def test_a_sweep_where_no_case_can_be_sized_still_writes_its_files(tmp_path, capsys):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no matplotlib warning about an empty legend
+        code = main(["sweep", str(LIGHT), "--payload", "0.0001", "--altitude", "30000",
+                     "--out", str(tmp_path)])
+    captured = capsys.readouterr()
+    assert code == 0 and captured.err == ""
+    assert "1 case, 1 could not be sized" in captured.out
+    rows = read_rows(tmp_path / "sweep.csv")
+    assert len(rows) == 1 and "Sigma" in rows[0]["error"]
+    with Image.open(tmp_path / "sweep.png") as im:
+        im.verify()
