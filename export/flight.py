@@ -34,8 +34,11 @@ def performance_csv(chart: PerformanceChart) -> str:
     return _csv(PERFORMANCE_COLUMNS, rows)
 
 
-def performance_png(chart: PerformanceChart, title: str = "") -> bytes:
-    """Float altitude against suspended load (log scale), the design point marked."""
+def performance_png(chart: PerformanceChart, title: str = "", fmt: str = "png") -> bytes:
+    """Float altitude against suspended load (log scale), the design point marked.
+
+    ``fmt="svg"`` gives the same figure as SVG (for ``report.html``).
+    """
     fig = Figure(figsize=(7.2, 4.8))
     ax = fig.add_subplot()
     ax.semilogx(chart.payload, chart.altitude / 1000.0, color="#0033cc", lw=1.4, marker=".",
@@ -53,11 +56,11 @@ def performance_png(chart: PerformanceChart, title: str = "") -> bytes:
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    return _png(fig)
+    return _png(fig, fmt)
 
 
-def ascent_png(states: Sequence[AscentState], lift: FreeLift) -> bytes:
-    """Gas volume and tau against altitude, the full and float altitudes marked."""
+def ascent_png(states: Sequence[AscentState], lift: FreeLift, fmt: str = "png") -> bytes:
+    """Gas volume against altitude, the full and float altitudes marked (PNG or SVG)."""
     fig = Figure(figsize=(7.2, 4.4))
     ax = fig.add_subplot()
     h = np.array([s.altitude for s in states])
@@ -79,7 +82,7 @@ def ascent_png(states: Sequence[AscentState], lift: FreeLift) -> bytes:
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
-    return _png(fig)
+    return _png(fig, fmt)
 
 
 __all__ = ["PERFORMANCE_COLUMNS", "ascent_png", "performance_csv", "performance_png"]

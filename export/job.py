@@ -29,6 +29,7 @@ from .atomic import write_files
 from .cutting_table import cutting_table_text
 from .dxf import dxf_text
 from .flight import ascent_png, performance_csv, performance_png
+from .html import job_report_html
 from .mesh import display_meridian, revolve
 from .meshfiles import glb_bytes, stl_bytes
 from .mission import Mission
@@ -163,6 +164,7 @@ def run_job(
     out_dir: str | os.PathLike[str],
     *,
     progress: Callable[[int], None] | None = None,
+    html: bool = True,
 ) -> JobResult:
     """Size, solve, cut, mesh and write every product of a mission into ``out_dir``.
 
@@ -173,6 +175,8 @@ def run_job(
         Output folder (created if missing).
     progress : callable, optional
         Called with the number of ascent shapes solved so far.
+    html : bool, optional
+        Also write ``report.html`` (the report as a web page with a 3D viewer).
     """
     start = time.perf_counter()
     out = check_output(out_dir)
@@ -198,6 +202,7 @@ def run_job(
     products: dict[str, bytes] = {
         "summary.json": (json.dumps(summary, indent=2) + "\n").encode("utf-8"),
         "report.md": b"",  # filled in last: it links every other file
+        **({"report.html": b""} if html else {}),
         "loads_design.csv": load_table_csv(design_table).encode("utf-8"),
         "loads.json": load_tables_json(design_table, tables).encode("utf-8"),
         "loads.md": load_tables_markdown(design_table, tables,
@@ -222,6 +227,12 @@ def run_job(
                                                                     segments=n)
     products["report.md"] = report_markdown(summary, states, tables, list(products),
                                             chart).encode("utf-8")
+    if html:
+        products["report.html"] = job_report_html(
+            mission.name, products, frames, balloon, states, (design_table, *tables), gores,
+            (family, labels), {"ascent.png": ascent_png(states, core.lift, fmt="svg"),
+                               "performance.png": performance_png(chart, mission.name,
+                                                                  fmt="svg")})
     _make_folder(out)
     files = tuple(write_files(out, products))
     return JobResult(mission, balloon, states, gores, summary, files,

@@ -13,6 +13,8 @@ from envelope.sizing import AscentState
 FILE_NOTES: dict[str, str] = {
     "summary.json": "key figures (SI), for scripts",
     "report.md": "this report",
+    "report.html": "this report as one web page with a 3D viewer of the ascent (any browser, "
+                   "offline)",
     "loads_design.csv": "load table of the float shape by station (spreadsheet)",
     "loads.json": "load tables of the float shape and every ascent altitude (scripts)",
     "loads.md": "load tables for review (any Markdown viewer)",
@@ -169,8 +171,8 @@ def _planning(s: Mapping, chart: PerformanceChart) -> list[str]:
         f"{chart.envelope_mass:,.1f} kg): float altitude against suspended load from "
         "b(h) V = (m + m_envelope) g, U.S. Standard Atmosphere 1976. The design point "
         f"is {chart.payload[i]:g} kg at {chart.altitude[i]:,.0f} m; the heaviest load that "
-        f"floats above the launch site is {chart.payload[-1]:,.0f} kg "
-        "([performance.csv](performance.csv)).",
+        f"floats above the launch site is {chart.payload[-1]:,.0f} kg. Every point is in "
+        "[performance.csv](performance.csv)",
         "",
         "![performance](performance.png)",
         "",
