@@ -113,11 +113,13 @@ def report_markdown(summary: Mapping, states: Sequence[AscentState],
         "Max tendon load (N) |",
         "|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|",
     ]
+    # With free lift (or superheat) the balloon is full below float: one marker row there.
     h_full = s.get("full_altitude_m", s["float_altitude_m"])
+    marked = h_full >= s["float_altitude_m"]
     for st, t in zip(states, tables, strict=True):
-        if h_full < s["float_altitude_m"] and st.altitude >= h_full and not lines[-1].startswith(
-                "| **"):
-            lines.append(f"| **full at {h_full:,.0f}** | 1 | | | | | | | | |")
+        if not marked and st.altitude >= h_full:
+            lines.append(f"| full at {h_full:,.0f} | 1 | | | | | | | | |")
+            marked = True
         lines.append(
             f"| {st.altitude:,.0f} | {st.tau:.4g} | {_angle(math.degrees(st.shape.theta0))} | "
             f"{st.zero_pressure_level:.2f} | {st.height:.2f} | {st.diameter:.2f} | "

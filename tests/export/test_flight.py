@@ -33,9 +33,14 @@ def job0(tmp_path_factory):
     return mission, run_job(mission, tmp_path_factory.mktemp("f0"))
 
 
+#: Free lift of the second job: full at about 27.2 km, so two reported altitudes
+#: (28 and 30 km) lie between the full and float altitudes.
+F2 = 0.4
+
+
 @pytest.fixture(scope="module")
 def job2(tmp_path_factory):
-    mission = light_with_free_lift(0.2)
+    mission = light_with_free_lift(F2)
     return mission, run_job(mission, tmp_path_factory.mktemp("f02"))
 
 
@@ -69,7 +74,7 @@ def test_zero_free_lift_summary(job0):
 
 def test_free_lift_summary_identities(job2):
     s = job2[1].summary
-    f = 0.2
+    f = F2
     assert s["free_lift"] == f
     rho_full = atm1976.density(s["full_altitude_m"])
     assert rho_full == pytest.approx((1 + f) * atm1976.density(s["float_altitude_m"]), rel=1e-9)
@@ -102,8 +107,9 @@ def test_free_lift_report_marks_the_full_altitude(job2):
     full = result.summary["full_altitude_m"]
     table = report.split("## Ascent")[1].split("## Flight planning")[0]
     rows = [line for line in table.splitlines() if line.startswith("| ")][1:]
-    marker = [i for i, line in enumerate(rows) if line.startswith("| **full at")]
+    marker = [i for i, line in enumerate(rows) if line.startswith("| full at")]
     assert len(marker) == 1 and f"{full:,.0f}" in rows[marker[0]]
+    assert len(rows) - marker[0] - 1 == 2  # 28 and 30 km: full, tau = 1
     above = float(rows[marker[0] + 1].split("|")[1].replace(",", ""))
     below = float(rows[marker[0] - 1].split("|")[1].replace(",", ""))
     assert below < full <= above
