@@ -115,6 +115,8 @@ def test_free_lift_report_marks_the_full_altitude(job2):
     assert below < full <= above
     for name in ("ascent.png", "performance.png", "performance.csv"):
         assert f"({name})" in report and (_out(result) / name).read_bytes()
+    html = (_out(result) / "report.html").read_text()
+    assert f"full at {full:,.0f}" in html and "Flight planning" in html
 
 
 def test_zero_free_lift_report_has_no_marker(job0):
