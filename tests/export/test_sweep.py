@@ -103,7 +103,8 @@ def test_rows_do_not_depend_on_the_process_count(swept, tmp_path):
                  "32000", "--areal-density", "0.012", "0.02", "--jobs", "1", "--out",
                  str(tmp_path), "--quiet"])
     assert code == 0
-    assert (tmp_path / "sweep.csv").read_bytes() == (out / "sweep.csv").read_bytes()
+    for name in ("sweep.csv", "sweep.png"):  # same inputs, same bytes
+        assert (tmp_path / name).read_bytes() == (out / name).read_bytes(), name
 
 
 def test_an_unexpected_error_stays_in_its_row(monkeypatch):
