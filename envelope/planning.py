@@ -270,7 +270,7 @@ def performance_chart(balloon: SizedBalloon, *, envelope_mass: float | None = No
     balloon : SizedBalloon
         The designed balloon (its volume, gas and superheat).
     envelope_mass : float, optional
-        kg; default the film mass (areal density x area).
+        kg; default the balloon's envelope mass (gore film, caps and tapes).
     launch_altitude : float
         m, in [0, float altitude).
     free_lift : float
@@ -282,7 +282,7 @@ def performance_chart(balloon: SizedBalloon, *, envelope_mass: float | None = No
     """
     if balloon.float_altitude is None:
         raise InputError("the performance chart needs the float altitude of the balloon")
-    m_e = balloon.film_mass if envelope_mass is None else check_real(
+    m_e = balloon.envelope_mass if envelope_mass is None else check_real(
         "envelope mass", envelope_mass, 0.0, unit="kg")
     h0 = check_real("ascent.launch_altitude", launch_altitude, 0.0, balloon.float_altitude,
                     high_open=True, unit="m")

@@ -11,7 +11,9 @@ order whatever the number of processes, so the outputs are byte-identical
 for the same inputs.
 
 ``sweep.csv``: one row per case, floats in Python's shortest round-trip form
-(as in ``summary.json``), empty cells where a case failed. ``sweep.png``:
+(as in ``summary.json``), empty cells where a case failed or a figure is not
+defined (a tape safety factor without a tape strength). With caps or tapes in
+the mission the rows also carry :data:`BUILD_KEYS`. ``sweep.png``:
 volume and envelope mass against payload, one line per float altitude (line
 style per areal density).
 """
@@ -22,7 +24,7 @@ import csv
 import io
 import itertools
 import os
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from typing import Any
@@ -39,9 +41,12 @@ CASE_COLUMNS = ("case", "payload_kg", "float_altitude_m", "areal_density_kg_m2")
 #: Sizing keys of ``summary.json`` in every row.
 SIZING_KEYS = ("sigma", "volume_m3", "diameter_m", "height_m", "gore_length_m", "n_gores",
                "film_mass_kg", "envelope_mass_kg", "max_tendon_load_N")
-#: Summary keys holding these words are the stress and safety figures of caps and
-#: tapes (SPEC section 10); a sweep carries them when its cases report them.
-STRESS_WORDS = ("stress", "safety", "margin")
+#: The envelope-as-built keys of ``summary.json`` (SPEC section 10) a sweep carries
+#: when the mission has caps or tapes: masses, and the critical tape and film figures.
+BUILD_KEYS = ("cap_mass_kg", "tape_mass_kg", "min_tape_safety_factor",
+              "min_tape_safety_factor_altitude_m", "min_tape_safety_factor_s_m",
+              "max_film_stress_Pa", "max_film_stress_altitude_m", "max_film_stress_s_m",
+              "min_film_margin")
 #: Most cases of one sweep.
 MAX_CASES = 100_000
 
@@ -138,11 +143,8 @@ def run_case(mission: Mission, case: SweepCase) -> dict[str, Any]:
     except Exception as exc:  # noqa: BLE001 - one case must not stop the others
         row["error"] = f"{type(exc).__name__}: {_one_line(exc)}"
         return row
-    for key, value in summary.items():
-        if key in SIZING_KEYS or any(w in key for w in STRESS_WORDS):
-            row[key] = value
-    # Without caps and tapes the envelope is the gore film alone.
-    row.setdefault("envelope_mass_kg", summary["film_mass_kg"])
+    for key in SIZING_KEYS + (BUILD_KEYS if _built(mission) else ()):
+        row[key] = summary[key]
     return row
 
 
@@ -196,16 +198,13 @@ def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = N
                     done += 1
                 if progress:
                     progress(done)
-    complete = [r for r in rows if r is not None]
-    return SweepResult(tuple(complete), _columns(complete))
+    columns = (*CASE_COLUMNS, *SIZING_KEYS, *(BUILD_KEYS if _built(mission) else ()), "error")
+    return SweepResult(tuple(r for r in rows if r is not None), columns)
 
 
-def _columns(rows: Iterable[Mapping[str, Any]]) -> tuple[str, ...]:
-    extra: list[str] = []
-    for r in rows:
-        extra += [k for k in r if k not in CASE_COLUMNS and k not in SIZING_KEYS
-                  and k != "error" and k not in extra]
-    return (*CASE_COLUMNS, *SIZING_KEYS, *extra, "error")
+def _built(mission: Mission) -> bool:
+    """Whether the mission has caps or tapes (its rows carry BUILD_KEYS)."""
+    return bool(mission.caps) or mission.tapes is not None
 
 
 def _cell(value: Any) -> str:
@@ -285,5 +284,5 @@ def write_sweep(result: SweepResult, out_dir: str | os.PathLike[str],
     return write_files(out, products)
 
 
-__all__ = ["CASE_COLUMNS", "SIZING_KEYS", "SweepCase", "SweepResult", "case_mission",
+__all__ = ["BUILD_KEYS", "CASE_COLUMNS", "SIZING_KEYS", "SweepCase", "SweepResult", "case_mission",
            "run_case", "run_sweep", "sweep_cases", "sweep_csv", "sweep_png", "write_sweep"]

@@ -10,7 +10,7 @@ from envelope.shape import Shape
 from envelope.sizing import AscentState, SizedBalloon
 from gores import GorePattern
 
-from ..plots import gore_png, profiles_png, tendon_load_png
+from ..plots import gore_png, profiles_png, stress_png, tendon_load_png
 from .page import report_html
 from .viewer import viewer_data
 
@@ -56,6 +56,11 @@ def job_report_html(
         "gore.png": gore_png(gores, fmt="svg"),
         **(more_figures or {}),
     }
+    if balloon.build is not None and len(tables) > 2:
+        # Tape load and film stress at float (the last table) and at launch (the first
+        # ascent table), as report.md's stress.png.
+        figures["stress.png"] = stress_png([tables[-1], tables[1]], ["float", "launch"],
+                                           [c for c, _ in balloon.build.caps], fmt="svg")
     # One azimuthal segment per gore, as the USD scene (export.job passes segments=n).
     viewer = viewer_data(frames, [s.tau for s in states], n, segments=n)
     return report_html(products["report.md"].decode("utf-8"),

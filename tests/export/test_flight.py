@@ -55,8 +55,10 @@ def test_zero_free_lift_reproduces_the_ascent_without_it(job0):
     balloon = size_mission(mission)
     states = ascent_states(balloon, mission.ascent_altitudes())  # tau from h_float
     gores = cut_mission_gores(mission, balloon)
-    tables = load_tables(balloon, states, n_tendons=gores.count, stations=LOAD_STATIONS)
-    design = load_table(balloon, n_tendons=gores.count, stations=LOAD_STATIONS)
+    fits = dict(base_fitting_radius=mission.gores.base_fitting_radius,
+                apex_fitting_radius=mission.gores.apex_fitting_radius)
+    tables = load_tables(balloon, states, n_tendons=gores.count, stations=LOAD_STATIONS, **fits)
+    design = load_table(balloon, n_tendons=gores.count, stations=LOAD_STATIONS, **fits)
     assert (out / "ascent.csv").read_text() == ascent_table_csv(states)
     assert (out / "loads.json").read_text() == load_tables_json(design, tables)
     summary = json.loads((out / "summary.json").read_text())
@@ -81,7 +83,7 @@ def test_free_lift_summary_identities(job2):
     # The launch gas lifts (1 + f) times payload + film at the launch site.
     rho0 = atm1976.density(s["launch_altitude_m"])
     lift = G * rho0 * (1 - M_HE / M_AIR) * s["launch_gas_volume_m3"]
-    assert lift == pytest.approx((1 + f) * (s["payload_mass_kg"] + s["film_mass_kg"]) * G,
+    assert lift == pytest.approx((1 + f) * (s["payload_mass_kg"] + s["envelope_mass_kg"]) * G,
                                  rel=1e-8)
     assert s["vented_gas_mass_kg"] == pytest.approx(
         s["launch_gas_mass_kg"] - s["gas_mass_kg"], abs=1e-12)
@@ -134,7 +136,7 @@ def test_performance_csv_lift_balance(request, which):
     for r in rows:
         m, h = float(r["payload_kg"]), float(r["float_altitude_m"])
         lift = atm1976.buoyancy(h, M_HE) * s["volume_m3"]
-        assert lift == pytest.approx((m + s["film_mass_kg"]) * G, rel=1e-6), r
+        assert lift == pytest.approx((m + s["envelope_mass_kg"]) * G, rel=1e-6), r
     design = [r for r in rows if r["design"] == "1"]
     assert len(design) == 1 and float(design[0]["payload_kg"]) == mission.payload.mass
     assert float(design[0]["float_altitude_m"]) == pytest.approx(mission.float.altitude,
@@ -158,3 +160,29 @@ def test_free_lift_that_does_not_fit_exits_2_and_writes_nothing(tmp_path, capsys
     assert_one_line(code, capsys.readouterr().err, EXIT_INPUT, "ascent.free_lift = 0.8",
                     "allowed range [0, 0.49")
     assert not out.exists()
+
+
+def test_free_lift_and_performance_with_caps_and_tapes(tmp_path):
+    """The weight is payload + film + caps + tapes: the launch gas and the chart use it all."""
+    from tests.helpers import EXAMPLES
+
+    f = 0.15
+    capped = load_mission(EXAMPLES / "capped.toml").with_values(
+        float__specific_buoyancy=None, ascent__steps=6, ascent__free_lift=f)
+    result = run_job(capped, tmp_path)
+    s = result.summary
+    m_total = s["payload_mass_kg"] + s["envelope_mass_kg"]
+    assert s["envelope_mass_kg"] > s["film_mass_kg"] + 100.0  # caps and tapes weigh
+    rho0 = atm1976.density(0.0)
+    lift = G * rho0 * (1 - M_HE / M_AIR) * s["launch_gas_volume_m3"]
+    assert lift == pytest.approx((1 + f) * m_total * G, rel=1e-8)
+    assert atm1976.density(s["full_altitude_m"]) == pytest.approx(
+        (1 + f) * atm1976.density(s["float_altitude_m"]), rel=1e-9)
+    with (tmp_path / "performance.csv").open(newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    for r in rows:
+        m, h = float(r["payload_kg"]), float(r["float_altitude_m"])
+        assert atm1976.buoyancy(h, M_HE) * s["volume_m3"] == pytest.approx(
+            (m + s["envelope_mass_kg"]) * G, rel=1e-6), r
+    design = next(r for r in rows if r["design"] == "1")
+    assert float(design["float_altitude_m"]) == pytest.approx(37200.0, abs=1e-3)

@@ -15,7 +15,7 @@ from PIL import Image
 
 from export.cli import EXIT_INPUT, main
 from export.mission import load_mission
-from export.sweep import SIZING_KEYS, run_sweep, sweep_cases
+from export.sweep import BUILD_KEYS, SIZING_KEYS, run_sweep, sweep_cases, sweep_csv
 from tests.helpers import LIGHT, assert_one_line
 
 
@@ -66,11 +66,10 @@ def test_rows_equal_single_design_runs(swept, tmp_path):
                                        float(r["areal_density_kg_m2"])) == (mass, alt, film))
         assert row["error"] == ""
         for key in SIZING_KEYS:
-            expected = summary.get(key, summary["film_mass_kg"] if key == "envelope_mass_kg"
-                                   else None)
-            assert expected is not None, key
+            expected = summary[key]
             # Shortest round-trip floats in both files: equal to the last bit.
             assert type(expected)(row[key]) == expected, (key, row[key], expected)
+    assert not set(BUILD_KEYS) & set(rows[0])  # no caps, no tapes: no build columns
 
 
 def test_a_failing_case_keeps_its_row_and_the_others_go_on(swept):
@@ -261,3 +260,24 @@ def test_a_sweep_where_no_case_can_be_sized_still_writes_its_files(tmp_path, cap
     assert len(rows) == 1 and "Sigma" in rows[0]["error"]
     with Image.open(tmp_path / "sweep.png") as im:
         im.verify()
+
+
+def test_caps_and_tapes_rows_carry_the_build_figures(tmp_path):
+    """A capped and taped mission: the rows hold the masses and the tape and film figures."""
+    from export.job import run_job
+    from tests.helpers import EXAMPLES
+
+    capped = load_mission(EXAMPLES / "capped.toml").with_values(
+        float__specific_buoyancy=None, ascent__steps=6)
+    assert capped.float.specific_buoyancy is None and capped.caps and capped.tapes
+    result = run_sweep(capped, sweep_cases([2500.0, 3200.0], [37200.0], [0.0189]), jobs=2)
+    text = sweep_csv(result)
+    header = text.splitlines()[0].split(",")
+    assert header[-1] == "error" and set(BUILD_KEYS) <= set(header)
+    summary = run_job(capped.with_values(payload__mass=3200.0), tmp_path).summary
+    row = next(r for r in csv.DictReader(io.StringIO(text)) if r["payload_kg"] == "3200.0")
+    assert row["error"] == ""
+    for key in (*SIZING_KEYS, *BUILD_KEYS):
+        assert type(summary[key])(row[key]) == summary[key], key
+    assert float(row["envelope_mass_kg"]) > float(row["film_mass_kg"])
+    assert float(row["min_tape_safety_factor"]) > 0
