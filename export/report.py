@@ -23,6 +23,8 @@ FILE_NOTES: dict[str, str] = {
     "gore.dxf": "gore cutting pattern in mm, layers CUT/SEAL/STATIONS/TEXT (CAD, plotter/cutter)",
     "gore.svg": "gore pattern at true scale (browser, Inkscape)",
     "gore_cutting_table.csv": "cut and finished half widths by station (cutting table)",
+    "tapes.csv": "load-tape cut list: count, cut length fitting to fitting, mass, strength",
+    "caps.csv": "cap cut list: pieces, lengths, widths, film area and mass per cap",
     "balloon.stl": "float shape, binary STL in metres (slicers, CAD, MeshLab)",
     "balloon.glb": "float shape, glTF binary, Y up (browsers, Blender)",
     "balloon.usda": "USD scene: envelope, gores, tendons, loads, ascent animation "
@@ -37,6 +39,13 @@ FILE_NOTES: dict[str, str] = {
     "performance.csv": "performance chart: float altitude against suspended load (planning)",
     "performance.png": "figure: the performance chart, the design point marked",
 }
+
+
+_CAP_NOTE = "cap piece pattern in mm, layers as gore.dxf (CAD, plotter/cutter)"
+
+
+def _note(name: str) -> str:
+    return FILE_NOTES.get(name, _CAP_NOTE if name.startswith("cap_") else "")
 
 
 def _row(label: str, value: str, unit: str = "") -> str:
@@ -142,7 +151,7 @@ def report_markdown(summary: Mapping, states: Sequence[AscentState],
         "| File | What it is |",
         "|:--|:--|",
     ]
-    lines += [f"| [{name}]({name}) | {FILE_NOTES.get(name, '')} |" for name in files]
+    lines += [f"| [{name}]({name}) | {_note(name)} |" for name in files]
     lines += [
         "",
         "Model: natural shape (no hoop stress, inextensible meridian, hydrostatic "
