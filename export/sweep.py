@@ -23,6 +23,7 @@ from __future__ import annotations
 import csv
 import io
 import itertools
+import multiprocessing
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -152,6 +153,21 @@ def _run_chunk(mission: Mission, cases: Sequence[SweepCase]) -> list[dict[str, A
     return [run_case(mission, c) for c in cases]
 
 
+def _worker_signals() -> None:
+    """In a worker: an interrupt or a TERM ends the process at once.
+
+    A forked worker inherits the command's handlers, which raise
+    KeyboardInterrupt; CasADi turns that into a RuntimeError, which a case
+    reports as its error, and the worker would go on with the next case.
+    Signals ignored on purpose (a background job) stay ignored.
+    """
+    import signal
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        if signal.getsignal(sig) is not signal.SIG_IGN:
+            signal.signal(sig, signal.SIG_DFL)
+
+
 def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = None,
               progress: Callable[[int], None] | None = None) -> SweepResult:
     """Size every case, on ``jobs`` processes (default: all cores; 1 runs in this process).
@@ -176,8 +192,11 @@ def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = N
     rows: list[dict[str, Any] | None] = [None] * len(cases)
     done = 0
     if n_jobs == 1 or len(cases) <= 1:
+        from .signals import check_interrupt
+
         for c in cases:
             rows[where[c.index]] = run_case(mission, c)
+            check_interrupt()  # CasADi turns an interrupt into an error of the case
             done += 1
             if progress:
                 progress(done)
@@ -185,7 +204,10 @@ def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = N
         # A few chunks per worker: cheap to send, and the last ones balance the load.
         size = max(1, min(8, len(cases) // (4 * n_jobs)))
         chunks = [cases[i:i + size] for i in range(0, len(cases), size)]
-        with ProcessPoolExecutor(max_workers=min(n_jobs, len(chunks))) as pool:
+        others = set(multiprocessing.active_children())
+        pool = ProcessPoolExecutor(max_workers=min(n_jobs, len(chunks)),
+                                   initializer=_worker_signals)
+        try:
             futures = {pool.submit(_run_chunk, mission, chunk): chunk for chunk in chunks}
             for fut in as_completed(futures):
                 try:
@@ -198,6 +220,14 @@ def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = N
                     done += 1
                 if progress:
                     progress(done)
+        except BaseException:
+            # Interrupted: stop this pool's workers and drop the cases not started,
+            # instead of waiting for them.
+            for proc in set(multiprocessing.active_children()) - others:
+                proc.terminate()
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+        pool.shutdown()
     columns = (*CASE_COLUMNS, *SIZING_KEYS, *(BUILD_KEYS if _built(mission) else ()), "error")
     return SweepResult(tuple(r for r in rows if r is not None), columns)
 
@@ -275,13 +305,12 @@ def write_sweep(result: SweepResult, out_dir: str | os.PathLike[str],
                 title: str = "") -> list:
     """Write ``sweep.csv`` and ``sweep.png`` into ``out_dir`` atomically (all or nothing)."""
     from .atomic import write_files
-    from .job import _make_folder, check_output
+    from .job import check_output
 
     out = check_output(out_dir)
     products = {"sweep.csv": sweep_csv(result).encode("utf-8"),
                 "sweep.png": sweep_png(result, title)}
-    _make_folder(out)
-    return write_files(out, products)
+    return write_files(out, products, create=True)
 
 
 __all__ = ["BUILD_KEYS", "CASE_COLUMNS", "SIZING_KEYS", "SweepCase", "SweepResult", "case_mission",

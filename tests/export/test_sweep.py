@@ -281,3 +281,38 @@ def test_caps_and_tapes_rows_carry_the_build_figures(tmp_path):
         assert type(summary[key])(row[key]) == summary[key], key
     assert float(row["envelope_mass_kg"]) > float(row["film_mass_kg"])
     assert float(row["min_tape_safety_factor"]) > 0
+
+
+def _children(pid: int) -> list[int]:
+    out = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True)
+    return [int(x) for x in out.stdout.split()]
+
+
+def test_a_terminated_sweep_stops_its_workers_and_writes_nothing(tmp_path):
+    import signal
+    import time
+
+    out = tmp_path / "out"
+    payloads = [str(50 + 10 * i) for i in range(16)]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "export.cli", "sweep", str(LIGHT), "--payload", *payloads,
+         "--altitude", "25000", "30000", "35000", "40000", "--jobs", "2", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        workers: list[int] = []
+        for _ in range(600):  # until both workers run (imports take a few seconds)
+            workers = _children(proc.pid)
+            if len(workers) >= 2 or proc.poll() is not None:
+                break
+            time.sleep(0.1)
+        assert len(workers) >= 2, "the pool never started"
+        proc.send_signal(signal.SIGTERM)  # the command only, not its process group
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130 and "interrupted" in err and "Traceback" not in err
+    assert not out.exists()
+    for pid in workers:  # the workers were stopped with the command
+        assert not Path(f"/proc/{pid}").exists() or "zombie" in Path(
+            f"/proc/{pid}/status").read_text().lower()
