@@ -210,11 +210,12 @@ class MissionDesign:
 def design_mission(mission: Mission,
                    progress: Callable[[int], None] | None = None) -> MissionDesign:
     """Size, solve the ascent, cut the gores and tabulate the loads of a mission (no files)."""
-    # Before any solve: the ascent must be able to start there (solver range, distinct steps).
-    check_launch_altitude(mission.ascent.launch_altitude, mission.float.altitude,
-                          mission.ascent.steps)
     balloon = size_mission(mission)
     lift = free_lift(balloon, mission.ascent.free_lift, mission.ascent.launch_altitude)
+    # Before the ascent is solved: it must be able to start there (the solver's tau range
+    # counts from where the balloon becomes full; distinct steps).
+    check_launch_altitude(mission.ascent.launch_altitude, mission.float.altitude,
+                          mission.ascent.steps, h_full=lift.full_altitude)
     gores = cut_mission_gores(mission, balloon)
     check_job_size(mission.ascent.steps, gores.count, "gores.film_width"
                    if mission.gores.count is None else "gores.count")

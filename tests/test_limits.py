@@ -160,3 +160,22 @@ def test_the_light_example_at_the_size_limit_is_accepted():
     check_job_size(JOB_SIZE_MAX // 54, 54)  # no error at the limit
     with pytest.raises(InputError, match="gores.film_width"):
         check_job_size(JOB_SIZE_MAX // 54 + 1, 54, "gores.film_width")
+
+
+def test_free_lift_lowers_the_lowest_launch_altitude(tmp_path, capsys):
+    """The solver's tau range counts from where the balloon becomes full: with free lift
+    that is below float, so a launch too low for f = 0 works with f = 0.5."""
+    from export.job import design_mission
+    from export.mission import parse_mission
+
+    data = {"payload": {"mass": 200.0}, "envelope": {"areal_density": 0.01},
+            "float": {"altitude": 70000.0}, "gores": {"count": 40},
+            "ascent": {"launch_altitude": 3000.0, "steps": 3, "free_lift": 0.5}}
+    assert 3000.0 < lowest_launch_altitude(70000.0)
+    design = design_mission(parse_mission(data))
+    assert design.lift.full_altitude < 70000.0
+    assert lowest_launch_altitude(design.lift.full_altitude) <= 3000.0
+    assert design.states[0].altitude == 3000.0 and design.states[0].tau < TAU_MAX
+    data["ascent"]["free_lift"] = 0.0
+    with pytest.raises(InputError, match=r"ascent.launch_altitude = 3000.0 is out of range"):
+        design_mission(parse_mission(data))
