@@ -19,13 +19,12 @@ they take laid end to end.
 
 from __future__ import annotations
 
-import csv
-import io
 from collections.abc import Sequence
 
 from envelope.errors import InputError
 from envelope.validate import check_real
 from export.dxf import check_pattern
+from export.tables import csv_text
 from gores import GorePattern
 
 TAPE_COLUMNS = ("item", "count", "fitting_to_fitting_m", "base_end_allowance_m",
@@ -43,14 +42,6 @@ def _m(v: float) -> str:
 
 def _g(v: float | None) -> str:
     return "" if v is None else f"{v:.6g}"
-
-
-def _csv(columns: Sequence[str], rows: list[list[str]]) -> str:
-    out = io.StringIO()
-    writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(columns)
-    writer.writerows(rows)
-    return out.getvalue()
 
 
 def tapes_csv_text(gores: GorePattern, linear_density: float | None = None,
@@ -76,7 +67,7 @@ def tapes_csv_text(gores: GorePattern, linear_density: float | None = None,
     row = ["load tape", str(p.count), _m(p.length), _m(p.base_end_allowance),
            _m(p.apex_end_allowance), _m(cut), _m(p.count * cut), _g(rho), _g(each),
            _g(None if each is None else p.count * each), _g(brk)]
-    return _csv(TAPE_COLUMNS, [row])
+    return csv_text(TAPE_COLUMNS, [row])
 
 
 def caps_csv_text(pieces: Sequence[GorePattern], lengths: Sequence[float]) -> str:
@@ -96,4 +87,4 @@ def caps_csv_text(pieces: Sequence[GorePattern], lengths: Sequence[float]) -> st
                      _m(p.length), _m(p.cut_length), _m(p.max_finished_width), _m(p.cut_width),
                      _g(p.cut_area), _g(p.total_cut_area), _g(p.film_mass),
                      _m(p.roll_length)])
-    return _csv(CAP_COLUMNS, rows)
+    return csv_text(CAP_COLUMNS, rows)

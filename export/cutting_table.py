@@ -26,13 +26,12 @@ separated, ``\\n`` line ends, metres with 6 decimals (1 um). Columns:
 
 from __future__ import annotations
 
-import csv
-import io
 import os
 from pathlib import Path
 
 from export.atomic import write_text
 from export.dxf import check_pattern
+from export.tables import csv_text
 from gores.pattern import GorePattern
 
 COLUMNS = ("station", "s_m", "x_m", "finished_half_width_m", "cut_half_width_m",
@@ -57,14 +56,10 @@ def cutting_table_text(pattern: GorePattern) -> str:
         If ``pattern`` is not a :class:`GorePattern`.
     """
     p = check_pattern(pattern)
-    out = io.StringIO()
-    writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(COLUMNS)
-    for i, (s, x, h, c) in enumerate(zip(p.station_s, p.station_x, p.station_half_width,
-                                         p.station_cut_half_width, strict=True)):
-        vals = (s, x, h, c, 2.0 * h, 2.0 * c)
-        writer.writerow([i + 1, *(f"{v:.6f}" for v in vals)])
-    return out.getvalue()
+    rows = zip(p.station_s, p.station_x, p.station_half_width, p.station_cut_half_width,
+               strict=True)
+    return csv_text(COLUMNS, ([i + 1, *(f"{v:.6f}" for v in (s, x, h, c, 2.0 * h, 2.0 * c))]
+                              for i, (s, x, h, c) in enumerate(rows)))
 
 
 def write_cutting_table(pattern: GorePattern, path: str | os.PathLike[str]) -> Path:

@@ -16,7 +16,7 @@ from envelope.planning import FreeLift, PerformanceChart
 from envelope.sizing import AscentState
 
 from .plots import Figure, _png
-from .tables import _csv
+from .tables import csv_text
 
 #: Columns of ``performance.csv``: what a flight planner reads off the chart.
 PERFORMANCE_COLUMNS = ("payload_kg", "float_altitude_m", "total_mass_kg", "gross_lift_N",
@@ -31,7 +31,7 @@ def performance_csv(chart: PerformanceChart) -> str:
     design = chart.design_index
     rows = [[f"{float(c[i]):.10g}" for c in cols] + ["1" if i == design else "0"]
             for i in range(chart.payload.size)]
-    return _csv(PERFORMANCE_COLUMNS, rows)
+    return csv_text(PERFORMANCE_COLUMNS, rows)
 
 
 def performance_png(chart: PerformanceChart, title: str = "", fmt: str = "png") -> bytes:

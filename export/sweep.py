@@ -20,8 +20,6 @@ style per areal density).
 
 from __future__ import annotations
 
-import csv
-import io
 import itertools
 import multiprocessing
 import os
@@ -36,6 +34,7 @@ from envelope.errors import InputError
 from envelope.validate import check_int, check_real
 
 from .mission import Mission
+from .tables import csv_text
 
 #: The case's own inputs, first in each row.
 CASE_COLUMNS = ("case", "payload_kg", "float_altitude_m", "areal_density_kg_m2")
@@ -247,12 +246,8 @@ def _cell(value: Any) -> str:
 
 def sweep_csv(result: SweepResult) -> str:
     """``sweep.csv`` text: a header, one row per case, ``\\n`` line ends."""
-    out = io.StringIO()
-    writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(result.columns)
-    for r in result.rows:
-        writer.writerow([_cell(r.get(k)) for k in result.columns])
-    return out.getvalue()
+    return csv_text(result.columns, ([_cell(r.get(k)) for k in result.columns]
+                                     for r in result.rows))
 
 
 def sweep_png(result: SweepResult, title: str = "") -> bytes:

@@ -35,7 +35,7 @@ import io
 import json
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -109,7 +109,9 @@ def _fixed(x: float, decimals: int = DECIMALS) -> str:
     return text[1:] if text.startswith("-") and not text.strip("-0.") else text
 
 
-def _csv(header: Sequence[str], rows: list[list[str]]) -> str:
+def csv_text(header: Sequence[str], rows: Iterable[Sequence[object]]) -> str:
+    """CSV text: the header, then the rows, ``\\n`` line ends (the one CSV writer of the
+    package)."""
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(header)
@@ -137,7 +139,7 @@ def load_table_csv(table: LoadTable) -> str:
     t = _check_table(table)
     cols = [(getattr(t, f), _COLUMN_DECIMALS.get(f, DECIMALS)) for f in t.column_fields]
     rows = [[str(i + 1), *(_fixed(c[i], k) for c, k in cols)] for i in range(t.n_stations)]
-    return _csv(("station", *(_name(f) for f in t.column_fields)), rows)
+    return csv_text(("station", *(_name(f) for f in t.column_fields)), rows)
 
 
 def _name(field: str) -> str:
@@ -163,7 +165,7 @@ def ascent_table_csv(states: Sequence[AscentState]) -> str:
             raise InputError(f"states[{i}] is not an AscentState (got {type(st).__name__})")
         summary = st.summary()
         rows.append([_fixed(summary[k]) for k in ASCENT_COLUMNS])
-    return _csv(ASCENT_COLUMNS, rows)
+    return csv_text(ASCENT_COLUMNS, rows)
 
 
 def _plain(v: Any) -> Any:
