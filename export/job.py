@@ -23,6 +23,7 @@ from envelope.build import EnvelopeBuild
 from envelope.errors import BalloonError, InputError
 from envelope.limits import check_launch_altitude
 from envelope.loads import LoadTable, load_table, load_tables
+from envelope.planning import FreeLift, free_lift, performance_chart
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
 from envelope.stress import FilmStress, critical_figures
 from gores import GorePattern, cut_gores
@@ -33,6 +34,7 @@ from .cutlists import caps_csv_text, tapes_csv_text
 from .cutting_table import cutting_table_text
 from .drawing import DrawingInfo
 from .dxf import dxf_text
+from .flight import ascent_png, performance_csv, performance_png
 from .html import job_report_html
 from .mesh import display_meridian, revolve
 from .meshfiles import glb_bytes, stl_bytes
@@ -184,6 +186,47 @@ def cut_mission_gores(mission: Mission, balloon: SizedBalloon) -> GorePattern:
         raise
 
 
+def _fits(mission: Mission) -> dict[str, float]:
+    g = mission.gores
+    return dict(base_fitting_radius=g.base_fitting_radius,
+                apex_fitting_radius=g.apex_fitting_radius)
+
+
+@dataclass(frozen=True)
+class MissionDesign:
+    """The sized balloon of a mission with its ascent, gores and loads: ``summary.json``.
+
+    What :func:`run_job` writes its files from, and all a sweep row needs.
+    """
+
+    balloon: SizedBalloon = field(repr=False)
+    lift: FreeLift
+    states: tuple[AscentState, ...] = field(repr=False)
+    gores: GorePattern = field(repr=False)
+    tables: tuple[LoadTable, ...] = field(repr=False)
+    summary: dict = field(repr=False)
+
+
+def design_mission(mission: Mission,
+                   progress: Callable[[int], None] | None = None) -> MissionDesign:
+    """Size, solve the ascent, cut the gores and tabulate the loads of a mission (no files)."""
+    balloon = size_mission(mission)
+    lift = free_lift(balloon, mission.ascent.free_lift, mission.ascent.launch_altitude)
+    # Before the ascent is solved: it must be able to start there (the solver's tau range
+    # counts from where the balloon becomes full; distinct steps).
+    check_launch_altitude(mission.ascent.launch_altitude, mission.float.altitude,
+                          mission.ascent.steps, h_full=lift.full_altitude)
+    gores = cut_mission_gores(mission, balloon)
+    check_job_size(mission.ascent.steps, gores.count, "gores.film_width"
+                   if mission.gores.count is None else "gores.count")
+    states = ascent_states(balloon, mission.ascent_altitudes(), progress,
+                           full_altitude=lift.full_altitude)
+    tables = load_tables(balloon, states, n_tendons=gores.count, stations=LOAD_STATIONS,
+                         **_fits(mission))
+    summary = job_summary(mission, balloon, states, tables, gores, lift)
+    return MissionDesign(balloon, lift, states, gores, tables, summary)
+
+
 def cut_mission_caps(mission: Mission, balloon: SizedBalloon,
                      gores: GorePattern) -> tuple[GorePattern, ...]:
     """The cap piece patterns of a mission's caps (empty without caps)."""
@@ -237,16 +280,14 @@ def run_job(
     """
     start = time.perf_counter()
     out = check_output(out_dir)
-    # Before any solve: the ascent must be able to start there (solver range, distinct steps).
-    check_launch_altitude(mission.ascent.launch_altitude, mission.float.altitude,
-                          mission.ascent.steps)
-    balloon = size_mission(mission)
-    gores = cut_mission_gores(mission, balloon)
+    core = design_mission(mission, progress)
+    balloon, states, gores, tables, summary = (core.balloon, core.states, core.gores,
+                                               core.tables, core.summary)
+    chart = performance_chart(balloon, envelope_mass=summary.get("envelope_mass_kg"),
+                              launch_altitude=mission.ascent.launch_altitude,
+                              free_lift=core.lift.free_lift)
     caps = cut_mission_caps(mission, balloon, gores)
     n = gores.count
-    check_job_size(mission.ascent.steps, n, "gores.film_width" if mission.gores.count is None
-                   else "gores.count")
-    states = ascent_states(balloon, mission.ascent_altitudes(), progress)
 
     # Stations graded like the collocation mesh: dense at the apex, where the
     # gas bubble sits at low altitude, and at the base.
@@ -256,12 +297,9 @@ def run_job(
     floor = 1e-3 * balloon.diameter / 2.0
     frames = [(s.altitude, display_meridian(balloon.meridian(s.shape, stations), floor))
               for s in states]
-    fits = dict(base_fitting_radius=mission.gores.base_fitting_radius,
-                apex_fitting_radius=mission.gores.apex_fitting_radius)
+    fits = _fits(mission)
     design_table = load_table(balloon, n_tendons=n, stations=LOAD_STATIONS, **fits)
-    tables = load_tables(balloon, states, n_tendons=n, stations=LOAD_STATIONS, **fits)
-    summary = job_summary(mission, balloon, states, tables, gores)
-    family, labels = _family(states)
+    family, labels = _family(states, core.lift.full_altitude)
 
     products: dict[str, bytes] = {
         "summary.json": _strict_json(summary),
@@ -282,6 +320,9 @@ def run_job(
         "gore.png": gore_png(gores),
         "stress.png": stress_png([tables[-1], tables[0]], ["float", "launch"],
                                  [c.length for c in mission.caps]),
+        "ascent.png": ascent_png(states, core.lift),
+        "performance.csv": performance_csv(chart).encode("utf-8"),
+        "performance.png": performance_png(chart, mission.name),
     }
     stress = [FilmStress(st.shape, balloon.build, balloon.areal_density, balloon.weight,
                          balloon.length_scale, **fits).stress(balloon.meridian(st.shape,
@@ -292,12 +333,14 @@ def run_job(
         tape_strength=balloon.build.tape_strength, caps=[c.length for c in mission.caps])
     if text is not None:
         products["balloon.usda"] = text
-    products["report.md"] = report_markdown(summary, states, tables,
-                                            list(products)).encode("utf-8")
+    products["report.md"] = report_markdown(summary, states, tables, list(products),
+                                            chart).encode("utf-8")
     if html:
         products["report.html"] = job_report_html(
             mission.name, products, frames, balloon, states, (design_table, *tables), gores,
-            (family, labels))
+            (family, labels), {"ascent.png": ascent_png(states, core.lift, fmt="svg"),
+                               "performance.png": performance_png(chart, mission.name,
+                                                                  fmt="svg")})
     files = tuple(write_files(out, products, create=True))
     return JobResult(mission, balloon, states, gores, summary, files,
                      time.perf_counter() - start)
@@ -316,18 +359,23 @@ def _strict_json(obj: dict) -> bytes:
     return (json.dumps(obj, indent=2, allow_nan=False) + "\n").encode("utf-8")
 
 
-def _family(states: tuple[AscentState, ...], most: int = 9) -> tuple[list, list[str]]:
+def _family(states: tuple[AscentState, ...], full_altitude: float,
+            most: int = 9) -> tuple[list, list[str]]:
     """About ``most`` shapes of the ascent for the figures (float first), with labels."""
     # Float first, launch last, evenly between.
     idx = np.unique(np.round(np.linspace(len(states) - 1, 0, most)).astype(int))[::-1]
     picked = [states[i] for i in idx]
     labels = [f"{s.altitude / 1000:.1f} km, tau = {s.tau:.3g}" for s in picked]
+    # Full (and venting) between h_full and float: only with free lift or superheat.
+    labels = [lab + (" (full)" if s.altitude >= full_altitude and s is not states[-1] else "")
+              for lab, s in zip(labels, picked, strict=True)]
     labels[0] = f"float {labels[0]}"
     return [s.shape for s in picked], labels
 
 
 def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentState, ...],
-                tables: tuple[LoadTable, ...], gores: GorePattern) -> dict:
+                tables: tuple[LoadTable, ...], gores: GorePattern,
+                lift: FreeLift | None = None) -> dict:
     """The ``summary.json`` object (SPEC section 7 keys first, SI units)."""
     d = balloon.design
     n = gores.count
@@ -382,4 +430,6 @@ def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentSta
     # The envelope as built: masses, and the critical tape and film figures over
     # the float shape and every ascent altitude (the last state is the float shape).
     out.update(critical_figures(balloon, tables))
+    if lift is not None:
+        out.update(lift.summary())
     return out

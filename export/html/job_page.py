@@ -24,6 +24,7 @@ def job_report_html(
     tables: Sequence[LoadTable],
     gores: GorePattern,
     family: tuple[Sequence[Shape], Sequence[str]],
+    more_figures: Mapping[str, bytes] | None = None,
 ) -> bytes:
     """The page: ``report.md`` and ``loads.md`` as HTML, SVG figures, the USD's frames in 3D.
 
@@ -43,6 +44,8 @@ def job_report_html(
     gores : GorePattern
     family : (shapes, labels)
         The shapes and legend labels of the report's figures.
+    more_figures : mapping of str to bytes, optional
+        SVG of the report's other figures, by the PNG name it links.
     """
     shapes, labels = family
     n = gores.count
@@ -51,6 +54,7 @@ def job_report_html(
         "tendon_load.png": tendon_load_png(shapes, balloon.scales, n,
                                            labels, fmt="svg"),
         "gore.png": gore_png(gores, fmt="svg"),
+        **(more_figures or {}),
     }
     if balloon.build is not None and len(tables) > 2:
         # Tape load and film stress at float (the last table) and at launch (the first

@@ -131,10 +131,13 @@ def test_no_network_address_anywhere(job):
 
 
 def test_figures_are_inline_svg_with_unique_ids(job):
-    _, _, text, page = job
+    _, out, text, page = job
     assert not [a for t, a in page.tags if t == "img"]
-    # profiles, tendon load, gore, and tape load and film stress (issue 11)
-    assert sum(1 for t, _ in page.tags if t == "svg") == 4
+    # One inline SVG per figure report.md shows: profiles, tendon load, gore, tape load
+    # and film stress (issue 11), ascent and performance (issue 13).
+    shown = re.findall(r"!\[[^]]*\]\(([^)]+\.png)\)", (out / "report.md").read_text())
+    assert len(shown) == 6
+    assert sum(1 for t, _ in page.tags if t == "svg") == len(shown)
     ids = [a["id"] for _, a in page.tags if "id" in a]
     assert len(ids) == len(set(ids))
     # Every reference to an id (glyphs, clip paths) finds one.

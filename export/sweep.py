@@ -1,0 +1,312 @@
+"""Trade studies (``balloon sweep``): size every payload x altitude x film of a mission.
+
+Each case is the mission file with ``payload.mass``, ``float.altitude`` and
+``envelope.areal_density`` replaced, sized by :func:`export.job.design_mission`
+(the same sizing, ascent, gores and loads as ``balloon design``, without the
+meshes, USD, drawings and files), so a row holds exactly the figures of that
+case's ``summary.json``. Cases run in parallel on worker processes
+(:class:`concurrent.futures.ProcessPoolExecutor`); a case that cannot be sized
+keeps its row with a one-line ``error`` and the others go on. Rows are in case
+order whatever the number of processes, so the outputs are byte-identical
+for the same inputs.
+
+``sweep.csv``: one row per case, floats in Python's shortest round-trip form
+(as in ``summary.json``), empty cells where a case failed or a figure is not
+defined (a tape safety factor without a tape strength). With caps or tapes in
+the mission the rows also carry :data:`BUILD_KEYS`. ``sweep.png``:
+volume and envelope mass against payload, one line per float altitude (line
+style per areal density).
+"""
+
+from __future__ import annotations
+
+import itertools
+import multiprocessing
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from envelope.errors import InputError
+from envelope.validate import check_int, check_real
+
+from .mission import Mission
+from .tables import csv_text
+
+#: The case's own inputs, first in each row.
+CASE_COLUMNS = ("case", "payload_kg", "float_altitude_m", "areal_density_kg_m2")
+#: Sizing keys of ``summary.json`` in every row.
+SIZING_KEYS = ("sigma", "volume_m3", "diameter_m", "height_m", "gore_length_m", "n_gores",
+               "film_mass_kg", "envelope_mass_kg", "max_tendon_load_N")
+#: The envelope-as-built keys of ``summary.json`` (SPEC section 10) a sweep carries
+#: when the mission has caps or tapes: masses, and the critical tape and film figures.
+BUILD_KEYS = ("cap_mass_kg", "tape_mass_kg", "min_tape_safety_factor",
+              "min_tape_safety_factor_altitude_m", "min_tape_safety_factor_s_m",
+              "max_film_stress_Pa", "max_film_stress_altitude_m", "max_film_stress_s_m",
+              "min_film_margin")
+#: Most cases of one sweep.
+MAX_CASES = 100_000
+
+
+@dataclass(frozen=True)
+class SweepCase:
+    """One combination: index (row order), payload kg, float altitude m, areal density kg/m^2."""
+
+    index: int
+    payload: float
+    altitude: float
+    areal_density: float
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Rows of a sweep (dicts of :data:`CASE_COLUMNS`, summary keys and ``error``).
+
+    Attributes
+    ----------
+    rows : tuple of dict
+        One per case, in case order.
+    columns : tuple of str
+        CSV column order.
+    """
+
+    rows: tuple[dict[str, Any], ...]
+    columns: tuple[str, ...]
+
+    @property
+    def failed(self) -> int:
+        """Number of cases that could not be sized."""
+        return sum(1 for r in self.rows if r["error"])
+
+
+def sweep_cases(payloads: Sequence[float], altitudes: Sequence[float],
+                areal_densities: Sequence[float]) -> tuple[SweepCase, ...]:
+    """Every combination, payload slowest, areal density fastest; values checked.
+
+    Raises
+    ------
+    InputError
+        An empty list, a value out of range (payload > 0 kg, altitude in
+        (0, 86000] m, areal density > 0 kg/m^2) or more than MAX_CASES cases.
+    """
+    from envelope.atmosphere import ALTITUDE_MAX
+
+    lists = {"--payload": payloads, "--altitude": altitudes, "--areal-density": areal_densities}
+    for name, values in lists.items():
+        if len(values) == 0:
+            raise InputError(f"{name} needs at least one value")
+    ms = [check_real("--payload", v, 0.0, low_open=True, unit="kg") for v in payloads]
+    hs = [check_real("--altitude", v, 0.0, ALTITUDE_MAX, low_open=True, unit="m")
+          for v in altitudes]
+    ws = [check_real("--areal-density", v, 0.0, low_open=True, unit="kg/m^2")
+          for v in areal_densities]
+    n = len(ms) * len(hs) * len(ws)
+    if n > MAX_CASES:
+        raise InputError(f"{n} cases is out of range; allowed at most {MAX_CASES}")
+    return tuple(SweepCase(i, m, h, w)
+                 for i, (m, h, w) in enumerate(itertools.product(ms, hs, ws)))
+
+
+def case_mission(mission: Mission, case: SweepCase) -> Mission:
+    """The mission of one case: the file's keys with the case's three values, checked."""
+    return mission.with_values(payload__mass=case.payload, float__altitude=case.altitude,
+                               envelope__areal_density=case.areal_density)
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    first = text[0] if text else type(exc).__name__
+    return first.removeprefix("<mission>: ")
+
+
+def _failed(case: SweepCase, error: str = "") -> dict[str, Any]:
+    """The row of a case before (or without) its figures."""
+    return {"case": case.index, "payload_kg": case.payload, "float_altitude_m": case.altitude,
+            "areal_density_kg_m2": case.areal_density, "error": error}
+
+
+def run_case(mission: Mission, case: SweepCase) -> dict[str, Any]:
+    """Size one case: its row (summary values, ``error`` empty) or its one-line error."""
+    from envelope.errors import BalloonError
+
+    from .job import design_mission
+
+    row = _failed(case)
+    try:
+        summary = design_mission(case_mission(mission, case)).summary
+    except BalloonError as exc:
+        row["error"] = _one_line(exc)
+        return row
+    except Exception as exc:  # noqa: BLE001 - one case must not stop the others
+        row["error"] = f"{type(exc).__name__}: {_one_line(exc)}"
+        return row
+    for key in SIZING_KEYS + (BUILD_KEYS if _built(mission) else ()):
+        row[key] = summary[key]
+    return row
+
+
+def _run_chunk(mission: Mission, cases: Sequence[SweepCase]) -> list[dict[str, Any]]:
+    return [run_case(mission, c) for c in cases]
+
+
+def _worker_signals() -> None:
+    """In a worker: an interrupt or a TERM ends the process at once.
+
+    A forked worker inherits the command's handlers, which raise
+    KeyboardInterrupt; CasADi turns that into a RuntimeError, which a case
+    reports as its error, and the worker would go on with the next case.
+    Signals ignored on purpose (a background job) stay ignored.
+    """
+    import signal
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        if signal.getsignal(sig) is not signal.SIG_IGN:
+            signal.signal(sig, signal.SIG_DFL)
+
+
+def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = None,
+              progress: Callable[[int], None] | None = None) -> SweepResult:
+    """Size every case, on ``jobs`` processes (default: all cores; 1 runs in this process).
+
+    Parameters
+    ----------
+    mission : Mission
+        Gives every key but the three swept ones.
+    cases : sequence of SweepCase
+    jobs : int, optional
+        Worker processes, in [1, 256].
+    progress : callable, optional
+        Called with the number of cases done so far.
+    """
+    if mission.float.specific_buoyancy is not None:
+        raise InputError("float.specific_buoyancy is set in the mission: it fixes b_d, so "
+                         "a sweep over --altitude would not change it; remove the key")
+    from . import job  # noqa: F401 - imported once here, inherited by forked workers
+
+    n_jobs = (os.cpu_count() or 1) if jobs is None else check_int("--jobs", jobs, 1, 256)
+    where = {c.index: i for i, c in enumerate(cases)}
+    rows: list[dict[str, Any] | None] = [None] * len(cases)
+    done = 0
+    if n_jobs == 1 or len(cases) <= 1:
+        from .signals import check_interrupt
+
+        for c in cases:
+            rows[where[c.index]] = run_case(mission, c)
+            check_interrupt()  # CasADi turns an interrupt into an error of the case
+            done += 1
+            if progress:
+                progress(done)
+    else:
+        # A few chunks per worker: cheap to send, and the last ones balance the load.
+        size = max(1, min(8, len(cases) // (4 * n_jobs)))
+        chunks = [cases[i:i + size] for i in range(0, len(cases), size)]
+        others = set(multiprocessing.active_children())
+        pool = ProcessPoolExecutor(max_workers=min(n_jobs, len(chunks)),
+                                   initializer=_worker_signals)
+        try:
+            futures = {pool.submit(_run_chunk, mission, chunk): chunk for chunk in chunks}
+            for fut in as_completed(futures):
+                try:
+                    got = fut.result()
+                except Exception as exc:  # noqa: BLE001 - a worker died (killed, crashed)
+                    got = [_failed(c, f"worker process failed: {type(exc).__name__}: "
+                                      f"{_one_line(exc)}") for c in futures[fut]]
+                for row in got:
+                    rows[where[row["case"]]] = row
+                    done += 1
+                if progress:
+                    progress(done)
+        except BaseException:
+            # Interrupted: stop this pool's workers and drop the cases not started,
+            # instead of waiting for them.
+            for proc in set(multiprocessing.active_children()) - others:
+                proc.terminate()
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+        pool.shutdown()
+    columns = (*CASE_COLUMNS, *SIZING_KEYS, *(BUILD_KEYS if _built(mission) else ()), "error")
+    return SweepResult(tuple(r for r in rows if r is not None), columns)
+
+
+def _built(mission: Mission) -> bool:
+    """Whether the mission has caps or tapes (its rows carry BUILD_KEYS)."""
+    return bool(mission.caps) or mission.tapes is not None
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return repr(value) if np.isfinite(value) else ""
+    return str(value)
+
+
+def sweep_csv(result: SweepResult) -> str:
+    """``sweep.csv`` text: a header, one row per case, ``\\n`` line ends."""
+    return csv_text(result.columns, ([_cell(r.get(k)) for k in result.columns]
+                                     for r in result.rows))
+
+
+def sweep_png(result: SweepResult, title: str = "") -> bytes:
+    """Volume and envelope mass against payload: one colour per altitude, one style per film."""
+    from matplotlib.ticker import FuncFormatter
+
+    from .plots import Figure, _png, matplotlib
+
+    ok = [r for r in result.rows if not r["error"]]
+    alts = sorted({r["float_altitude_m"] for r in result.rows})
+    films = sorted({r["areal_density_kg_m2"] for r in result.rows})
+    cmap = matplotlib.colormaps["viridis"]
+    styles = ("-", "--", ":", "-.")
+    fig = Figure(figsize=(11.0, 4.6))
+    axes = fig.subplots(1, 2)
+    for ax, key, label in ((axes[0], "volume_m3", "volume at float (m^3)"),
+                           (axes[1], "envelope_mass_kg", "envelope mass (kg)")):
+        for i, h in enumerate(alts):
+            for j, w in enumerate(films):
+                pts = sorted((r["payload_kg"], r[key]) for r in ok
+                             if r["float_altitude_m"] == h and r["areal_density_kg_m2"] == w)
+                if not pts:
+                    continue
+                x, y = zip(*pts, strict=True)
+                name = f"{h / 1000:g} km" + (f", {w * 1000:g} g/m^2" if len(films) > 1 else "")
+                ax.plot(x, y, styles[j % len(styles)], marker=".", lw=1.2, label=name,
+                        color=cmap(0.9 * i / max(len(alts) - 1, 1)))
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        for axis in (ax.xaxis, ax.yaxis):  # plain numbers, not 6 x 10^1
+            axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.0f}" if v >= 1
+                                                   else f"{v:g}"))
+            axis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
+        ax.set_xlabel("payload (kg)")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", lw=0.3)
+    if ok:
+        axes[0].legend(fontsize=7, title="float altitude", title_fontsize=7)
+    else:
+        for ax in axes:
+            ax.text(0.5, 0.5, "no case could be sized", ha="center", transform=ax.transAxes)
+    failed = f", {result.failed} cases could not be sized" if result.failed else ""
+    fig.suptitle(f"Sizing chart{': ' + title if title else ''} ({len(result.rows)} cases"
+                 f"{failed})")
+    fig.tight_layout()
+    return _png(fig)
+
+
+def write_sweep(result: SweepResult, out_dir: str | os.PathLike[str],
+                title: str = "") -> list:
+    """Write ``sweep.csv`` and ``sweep.png`` into ``out_dir`` atomically (all or nothing)."""
+    from .atomic import write_files
+    from .job import check_output
+
+    out = check_output(out_dir)
+    products = {"sweep.csv": sweep_csv(result).encode("utf-8"),
+                "sweep.png": sweep_png(result, title)}
+    return write_files(out, products, create=True)
+
+
+__all__ = ["BUILD_KEYS", "CASE_COLUMNS", "SIZING_KEYS", "SweepCase", "SweepResult", "case_mission",
+           "run_case", "run_sweep", "sweep_cases", "sweep_csv", "sweep_png", "write_sweep"]
