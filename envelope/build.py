@@ -55,8 +55,8 @@ class EnvelopeBuild:
         for i, cap in enumerate(self.caps):
             length, rho = cap
             caps.append((
-                check_real(f"caps[{i}].length", length, 0.0, math.inf, low_open=True, unit="m"),
-                check_real(f"caps[{i}].areal_density", rho, 0.0, math.inf, low_open=True,
+                check_real(f"caps[{i + 1}].length", length, 0.0, math.inf, low_open=True, unit="m"),
+                check_real(f"caps[{i + 1}].areal_density", rho, 0.0, math.inf, low_open=True,
                            unit="kg/m^2")))
         object.__setattr__(self, "caps", tuple(caps))
         for name, key, unit in (("tape_linear_density", "tapes.linear_density", "kg/m"),

@@ -281,9 +281,9 @@ def _solve_built(sigma: float, mass: float, areal_density: float, b_d: float,
         i = max(range(len(build.caps)), key=lambda k: build.caps[k][0])
         length = exc.length * lam_m
         raise InputError(
-            f"caps[{i}].length = {build.caps[i][0]:g} m is out of range; allowed (0, "
+            f"caps[{i + 1}].length = {build.caps[i][0]:g} m is out of range; allowed (0, "
             f"{length:.6g}) m, the meridian length: a cap cannot reach the base",
-            key=f"caps[{i}].length") from None
+            key=f"caps[{i + 1}].length") from None
 
 
 @dataclass(frozen=True)

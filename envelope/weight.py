@@ -43,9 +43,9 @@ class WeightModel:
         caps = tuple((float(c), float(rho)) for c, rho in self.caps)
         for i, (c, rho) in enumerate(caps):
             if not (math.isfinite(c) and c > 0.0):
-                raise InputError(f"caps[{i}].length = {c!r} is out of range; allowed (0, inf)")
+                raise InputError(f"caps[{i + 1}].length = {c!r} is out of range; allowed (0, inf)")
             if not (math.isfinite(rho) and rho >= 0.0):
-                raise InputError(f"caps[{i}] weight ratio = {rho!r} is out of range; "
+                raise InputError(f"caps[{i + 1}] weight ratio = {rho!r} is out of range; "
                                  "allowed [0, inf)")
         k = float(self.kappa)
         if not (math.isfinite(k) and k >= 0.0):

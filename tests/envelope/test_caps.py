@@ -165,9 +165,9 @@ def test_caps_lie_on_the_phase_edges():
 
 
 @pytest.mark.parametrize(("build", "key"), [
-    (dict(caps=((-1.0, 0.01),)), "caps[0].length"),
-    (dict(caps=((10.0, 0.01), (5.0, 0.0))), "caps[1].areal_density"),
-    (dict(caps=((10.0, float("nan")),)), "caps[0].areal_density"),
+    (dict(caps=((-1.0, 0.01),)), "caps[1].length"),
+    (dict(caps=((10.0, 0.01), (5.0, 0.0))), "caps[2].areal_density"),
+    (dict(caps=((10.0, float("nan")),)), "caps[1].areal_density"),
     (dict(tape_linear_density=-0.1, n_tapes=N), "tapes.linear_density"),
     (dict(tape_linear_density=0.0, n_tapes=N), "tapes.linear_density"),
     (dict(tape_linear_density=0.006, tape_strength=0.0, n_tapes=N), "tapes.strength"),
@@ -181,7 +181,7 @@ def test_bad_build_values_name_the_mission_key(build, key):
 
 
 def test_a_cap_reaching_the_base_is_an_input_error():
-    with pytest.raises(InputError, match=r"caps\[1\]\.length = 400 m is out of range"):
+    with pytest.raises(InputError, match=r"caps\[2\]\.length = 400 m is out of range"):
         _size(EnvelopeBuild(caps=((45.0, 0.02), (400.0, 0.01))))
 
 

@@ -100,7 +100,7 @@ def test_a_cap_longer_than_the_meridian_exits_2_and_writes_nothing(tmp_path, cap
     path.write_text(text)
     out = tmp_path / "out"
     code = main(["design", str(path), "--out", str(out)])
-    assert_one_line(code, capsys.readouterr().err, EXIT_INPUT, "caps[0].length", "400",
+    assert_one_line(code, capsys.readouterr().err, EXIT_INPUT, "caps[1].length", "400",
                     "meridian length")
     assert not out.exists()
 
