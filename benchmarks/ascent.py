@@ -60,7 +60,7 @@ TAUS = tuple(float(t) for t in np.geomspace(1.01, 500.0, 46))
 COLD_NEAR = (1.01, 1.5, 10.0, 100.0, 500.0)
 QUICK_COLD_NEAR = (1.01, 10.0, 500.0)
 #: Agreement is split at this tau: below it single shooting and re-integration
-#: are well conditioned (SPEC section 2), above it theta0 ~ exp(-c sqrt(tau)).
+#: are well conditioned (docs/solvers.md#checks), above it theta0 ~ exp(-c sqrt(tau)).
 WELL_CONDITIONED_TAU = 3.0
 
 

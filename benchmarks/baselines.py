@@ -15,7 +15,7 @@ order from the previous solution (and its mesh); when a step fails, halve it
 and carry on, doubling it again after a success, down to a step floor and up
 to a solve budget. A step fails when solve_bvp fails or lands on a spurious
 (curled-over) meridian. Near tau = 1 at large Sigma the branch is almost
-vertical in (tau, a) (SPEC section 8), so the steps there become tiny: that
+vertical in (tau, a) (docs/model.md#hard-regions), so the steps there become tiny: that
 is the honest cost of this method.
 
 Two things keep it from being hobbled: r_d is a quintic spline of the dense

@@ -2,7 +2,7 @@
 
 The atmosphere itself is ``fluids.atmosphere.ATMOSPHERE_1976``; this module
 only checks the altitude, vectorises over numpy arrays and adds the lift-gas
-quantities the balloon model needs (SPEC section 3):
+quantities the balloon model needs (docs/dimensional.md#buoyancy):
 
 - specific buoyancy ``b = g * (rho_air - rho_gas)`` with the gas at ambient
   pressure and ``T + superheat``; with no superheat this is

@@ -1,4 +1,6 @@
-"""The envelope as built, in SI: caps, load tapes, film density and strength (SPEC section 10).
+"""The envelope as built, in SI: caps, load tapes, film density and strength.
+
+The model: docs/model.md#caps-and-tapes.
 
 :class:`EnvelopeBuild` is what a mission says about the envelope beyond the
 gore film's areal density; :meth:`EnvelopeBuild.weight_model` turns it into

@@ -134,7 +134,7 @@ def solve_design(sigma: float, *, mesh: MeshSpec | PhaseLayout = DESIGN_MESH,
         With caps or tapes each phase between cap edges is graded like it
         (or a :class:`~envelope.phased.PhaseLayout`, used as given).
     weight : WeightModel, optional
-        Caps and load tapes (SPEC section 10); None or uniform is the plain
+        Caps and load tapes (docs/model.md#caps-and-tapes); None or uniform is the plain
         film, solved exactly as without it.
 
     Returns

@@ -1,4 +1,4 @@
-"""The design shape with caps and load tapes: collocation in phases (SPEC section 10).
+"""The design shape with caps and load tapes: collocation in phases (docs/model.md#caps-and-tapes).
 
 Newton starts from the plain film's design shape (same Sigma, solved on the
 coarse start mesh), evaluated on the phased mesh; if it does not converge,

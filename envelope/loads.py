@@ -1,4 +1,6 @@
-"""Load tables (SPEC sections 3 and 6): tendon loads, pressure and gore width by station, in SI.
+"""Load tables: tendon loads, pressure and gore width by station, in SI.
+
+What they hold: docs/outputs.md#load-tables; the SI conversions: docs/dimensional.md.
 
 One :class:`LoadTable` holds one shape (the design shape at float or an ascent
 shape) sampled at evenly spaced stations of arc length from the base (s = 0)
@@ -17,7 +19,7 @@ By the base boundary condition ``Q*cos(theta0) = 1/(2*pi)`` the vertical
 force of all tendons at the base, ``N * load * cos(theta0)``, is the payload
 weight; the table reports it as a check.
 
-With an envelope build (caps, tapes; SPEC section 10) the table adds the
+With an envelope build (caps, tapes; docs/model.md#caps-and-tapes) the table adds the
 tape safety factor, the film stress resultant, thickness, stress and margin
 by station (:mod:`envelope.stress`), and their critical values.
 """

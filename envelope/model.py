@@ -1,4 +1,4 @@
-"""The natural-shape equations (SPEC section 2), written once for every solver.
+"""The natural-shape equations (docs/model.md#equations), written once for every solver.
 
 Nondimensional: force by the payload weight ``L``, length by
 ``lambda = (L / b_d)**(1/3)``. The unknowns along the arc length ``s`` from the
@@ -65,7 +65,7 @@ def shape_rhs(
         ``numpy`` or ``casadi``, supplying ``sin`` and ``cos``.
     ratio : same kind as ``r`` or float
         Areal weight of the envelope there over the gore film's, ``w(s)/w_0``
-        (1 without caps; SPEC section 10).
+        (1 without caps; docs/model.md#caps-and-tapes).
     kappa : float
         Load tapes' weight per unit arc over ``2*pi*w_0*lambda`` (0 without tapes).
 

@@ -1,7 +1,8 @@
 """Collocation in phases: one phase per segment of the meridian between cap edges.
 
-The weight per unit arc jumps at each cap edge ``s = l - c_k`` (SPEC section
-10). A polynomial across the jump would cost the collocation its order, so
+The weight per unit arc jumps at each cap edge ``s = l - c_k``
+(docs/model.md#caps-and-tapes). A polynomial across the jump would cost the
+collocation its order, so
 every edge is an interval boundary: phase 0 runs from the base to the longest
 cap's edge, length ``l - c_1``; phase ``p`` from edge ``p`` to edge ``p + 1``,
 length ``c_p - c_{p+1}``; the last reaches the apex. The states are

@@ -1,4 +1,6 @@
-"""Flight planning (SPEC section 11): free lift, the full altitude, the performance chart.
+"""Flight planning: free lift, the full altitude, the performance chart.
+
+The model: docs/dimensional.md#free-lift and docs/dimensional.md#performance-chart.
 
 Free lift. A balloon is launched with more gas than float needs: the gas at
 launch lifts ``(1 + f)`` times the total weight ``W`` (payload + envelope).
@@ -106,7 +108,7 @@ def _ambient_ratio(balloon: SizedBalloon) -> float:
     """``b_d / b_amb(h_float)``: 1 exactly without superheat (the same evaluation).
 
     A given ``float.specific_buoyancy`` fixes b_d at float only; the ascent
-    follows the atmosphere (SPEC section 3), so the ratio is then 1 too.
+    follows the atmosphere (docs/dimensional.md#ascent-tau), so the ratio is then 1 too.
     """
     hf, gas = balloon.float_altitude, balloon.gas
     b_atm = float(atmosphere.specific_buoyancy(hf, gas, balloon.superheat))

@@ -70,7 +70,7 @@ class SolverDiagnostics:
 
 @dataclass(frozen=True)
 class ShapeSample:
-    """The meridian evaluated at stations, nondimensional (SPEC section 2).
+    """The meridian evaluated at stations, nondimensional (docs/model.md#scales).
 
     Attributes
     ----------
@@ -120,7 +120,7 @@ class Shape:
         design shape).
     diagnostics : SolverDiagnostics
     weight : WeightModel
-        Caps and load tapes (SPEC section 10); the plain gore film by default.
+        Caps and load tapes (docs/model.md#caps-and-tapes); the plain gore film by default.
     """
 
     sigma: float
@@ -353,7 +353,7 @@ class Shape:
                         tension=si.force(p.Q), pressure=si.pressure(self.tau, p.z, self.a))
 
     def summary(self) -> dict[str, float]:
-        """The JSON object of SPEC section 7 (nondimensional)."""
+        """The JSON object of docs/outputs.md#shape-json (nondimensional)."""
         return {
             "sigma": self.sigma,
             "tau": self.tau,

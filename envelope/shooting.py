@@ -8,7 +8,7 @@ finds the unknowns with scipy's root finders instead of CasADi's Newton:
   tangent reaches -pi/2 (that point fixes the length);
 - ascent shape: a root in (theta0, a) of the apex conditions, integrating the
   design shape alongside so that r_d(s) comes from this method too;
-- with caps and load tapes (SPEC section 10): the design shape by a root in
+- with caps and load tapes (docs/model.md#caps-and-tapes): the design shape by a root in
   (theta0, l) of the apex conditions, integrated segment by segment between
   the cap edges ``s = l - c_k`` (the right-hand side jumps there), and
   started from the plain film's shooting solution, the caps' weight brought

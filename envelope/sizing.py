@@ -1,4 +1,6 @@
-"""Dimensional sizing (SPEC section 3): from payload, film and float to metres and newtons.
+"""Dimensional sizing: from payload, film and float to metres and newtons.
+
+The scales: docs/dimensional.md#si-scales.
 
 The numerical core is unit-free (:mod:`envelope.design`, :mod:`envelope.ascent`);
 this module is the SI boundary. Scales: force by the payload weight
@@ -68,7 +70,7 @@ class SizedBalloon:
     design : DesignShape
         The nondimensional design shape.
     build : EnvelopeBuild or None
-        Caps, load tapes and film properties (SPEC section 10); None for a
+        Caps, load tapes and film properties (docs/model.md#caps-and-tapes); None for a
         plain film described by its averaged areal density only.
     """
 
@@ -234,7 +236,7 @@ def size_balloon(
     specific_buoyancy : float, optional
         b_d at float, N/m^3; overrides the atmosphere value.
     build : EnvelopeBuild, optional
-        Caps and load tapes (SPEC section 10): ``areal_density`` is then the
+        Caps and load tapes (docs/model.md#caps-and-tapes): ``areal_density`` is then the
         gore film's, Sigma that film's, and the shape carries the weight of
         caps and tapes where they lie.
 

@@ -1,4 +1,4 @@
-"""Film stress and tape safety factors along a shape (SPEC section 10), SI units.
+"""Film stress and tape safety factors along a shape (docs/dimensional.md#film-stress), SI units.
 
 With the payload weight ``L``, ``N`` tapes and the meridional tension ``Q``
 per radian of azimuth (units of L):

@@ -12,8 +12,8 @@ Three square systems share one set of collocation and continuity equations
     pseudo-arclength step (previous point, tangent, step length).
 
 Each is solved with CasADi's Newton rootfinder: the system is square, and
-Newton on it was about 10x faster than IPOPT on the same equations (SPEC
-section 9), with no tuning. The linear solver is CasADi's ``qr``, a sparse QR
+Newton on it was about 10x faster than IPOPT on the same equations
+(docs/solvers.md#newton), with no tuning. The linear solver is CasADi's ``qr``, a sparse QR
 factorisation of the exact Jacobian: on these systems (a few hundred
 unknowns) it measured faster than ``csparse`` (sparse LU) and ``mumps``.
 

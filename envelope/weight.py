@@ -1,4 +1,4 @@
-"""The envelope's weight distribution, nondimensional (SPEC section 10).
+"""The envelope's weight distribution, nondimensional (docs/model.md#caps-and-tapes).
 
 The weight per unit arc of the whole envelope ring at material point ``s``,
 in units of the gore film's ``2*pi*w_0*lambda``, is

@@ -1,7 +1,7 @@
 """How much caps and load tapes move the shape and the loads against one averaged film.
 
 Sizes ``examples/capped.toml`` twice: as built (gore film, two caps at the top,
-a load tape on every seam; SPEC section 10) and as the classical model has it,
+a load tape on every seam; docs/model.md#caps-and-tapes) and as the classical model has it,
 one uniform film whose areal density is the built envelope's mass over its
 area. Both carry the same envelope weight, so they differ only in where that
 weight sits. Prints theta0, height, meridian length, volume and the tape load

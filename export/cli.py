@@ -1,7 +1,7 @@
 """The ``balloon`` console command.
 
 ``balloon shape --sigma S [--tau T ...] [--json] [--plot FILE.png]``
-    the nondimensional design or ascent shape (SPEC section 7);
+    the nondimensional design or ascent shape (docs/outputs.md#shape-json);
 ``balloon design [MISSION.toml] --out DIR``
     the whole job on a mission file, or on the built-in example mission;
 ``balloon sweep MISSION.toml --payload KG... --altitude M... [--areal-density KG_M2...]

@@ -376,7 +376,7 @@ def _family(states: tuple[AscentState, ...], full_altitude: float,
 def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentState, ...],
                 tables: tuple[LoadTable, ...], gores: GorePattern,
                 lift: FreeLift | None = None) -> dict:
-    """The ``summary.json`` object (SPEC section 7 keys first, SI units)."""
+    """The ``summary.json`` object (docs/outputs.md#summary-json keys first, SI units)."""
     d = balloon.design
     n = gores.count
     float_state = states[-1]

@@ -41,7 +41,7 @@ CASE_COLUMNS = ("case", "payload_kg", "float_altitude_m", "areal_density_kg_m2")
 #: Sizing keys of ``summary.json`` in every row.
 SIZING_KEYS = ("sigma", "volume_m3", "diameter_m", "height_m", "gore_length_m", "n_gores",
                "film_mass_kg", "envelope_mass_kg", "max_tendon_load_N")
-#: The envelope-as-built keys of ``summary.json`` (SPEC section 10) a sweep carries
+#: The envelope-as-built keys of ``summary.json`` (docs/model.md#caps-and-tapes) a sweep carries
 #: when the mission has caps or tapes: masses, and the critical tape and film figures.
 BUILD_KEYS = ("cap_mass_kg", "tape_mass_kg", "min_tape_safety_factor",
               "min_tape_safety_factor_altitude_m", "min_tape_safety_factor_s_m",

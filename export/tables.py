@@ -1,11 +1,13 @@
-"""Load tables as CSV, JSON and Markdown (SPEC section 6): text first, then atomic writes.
+"""Load tables as CSV, JSON and Markdown: text first, then atomic writes.
+
+What they hold: docs/outputs.md#load-tables.
 
 CSV (one file per shape): a header row with the units in the column names,
 then one row per station, comma separated, ``\\n`` line ends, every value
 with 6 decimals (1 um, 1 uN, 1 uPa, 1e-6 degree), ``-0.000000`` written as
 ``0.000000``; byte-for-byte deterministic. Columns: ``station`` (1-based),
 ``s_m, r_m, z_m, theta_deg, Q_N_per_rad, tendon_load_N, pressure_Pa,
-gore_width_m``; with an envelope build (SPEC section 10) also
+gore_width_m``; with an envelope build (docs/model.md#caps-and-tapes) also
 ``tape_safety_factor`` (with a tape strength), ``film_stress_resultant_N_per_m``,
 ``film_thickness_m``, ``film_stress_Pa`` and ``film_margin`` (with a film
 strength); the thickness, of order 1e-5 m, with 10 decimals (0.1 nm). A

@@ -13,7 +13,7 @@ the value at each vertex's station; the tendons carry ``tendon_load`` too.
 The tendon curves share their points with the envelope's vertices at the
 tendon azimuths ``2*pi*g/N``.
 
-With an envelope build (SPEC section 10) the envelope also carries
+With an envelope build (docs/model.md#caps-and-tapes) the envelope also carries
 ``primvars:film_stress`` (Pa, the film stress resultant Q*L/r over the
 thickness; 0 where it is not defined, inside the fitting radii) and, with a
 tape strength, ``primvars:tape_safety_factor`` (on the tendons too); each

@@ -1,4 +1,6 @@
-"""USD additions of the envelope as built (SPEC section 10): stress primvars and cap subsets.
+"""USD additions of the envelope as built: stress primvars and cap subsets.
+
+The caps and tapes: docs/model.md#caps-and-tapes.
 
 Used by :func:`export.usd.build_stage`; see its module docstring for the layout.
 """

@@ -1,4 +1,6 @@
-"""Bad input, end to end: one clear line, exit status 2, no traceback, no files (SPEC section 7).
+"""Bad input, end to end: one clear line, exit status 2, no traceback, no files.
+
+The contract: docs/outputs.md#errors.
 
 Every case goes through ``export.cli.main`` in-process (a few through a real
 ``python -m export.cli`` process) and checks the whole contract: status 2,

@@ -1,7 +1,8 @@
 """Property-based tests (hypothesis) of the shape solvers, meshes and gores.
 
-Each property holds for every draw from its whole input range (SPEC sections
-2, 4 and 5): Sigma in [0, 3], tau in [1, 1000] (log-uniform), mesh segments,
+Each property holds for every draw from its whole input range (docs/model.md,
+docs/outputs.md#gores and docs/outputs.md#meshes-and-usd): Sigma in [0, 3],
+tau in [1, 1000] (log-uniform), mesh segments,
 gore counts, seam allowances, fitting radii and both width modes. The example
 count and reproducibility come from the hypothesis profile in
 ``tests/conftest.py`` (``ci``: 200 examples, derandomized); a few cheap

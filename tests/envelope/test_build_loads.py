@@ -1,4 +1,6 @@
-"""Loads on the envelope as built: tape safety factor, film stress, thickness (SPEC section 10).
+"""Loads on the envelope as built: tape safety factor, film stress, thickness.
+
+The model: docs/model.md#caps-and-tapes.
 
 The builder ``capped`` is imported by the export tests.
 """

@@ -1,4 +1,4 @@
-"""Caps and load tapes (SPEC section 10): collocation in phases against scipy shooting.
+"""Caps and load tapes (docs/model.md#caps-and-tapes): collocation in phases against scipy shooting.
 
 Independent checks only: the scipy shooting integrates the same weight
 distribution segment by segment with DOP853 and finds its unknowns with

@@ -1,4 +1,6 @@
-"""Free lift and the performance chart (SPEC section 11) against an independent atmosphere.
+"""Free lift and the performance chart against an independent atmosphere.
+
+The model: docs/dimensional.md#free-lift.
 
 Every check evaluates the 1976 atmosphere with tests/atm1976.py (the
 standard's layer formulas, no code shared with fluids or the toolkit), itself

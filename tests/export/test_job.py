@@ -32,7 +32,7 @@ def test_summary_has_the_spec_keys(job):
     assert SPEC_KEYS <= summary.keys()
     assert summary == json.loads(json.dumps(job.summary))
     assert summary["n_gores"] == job.gores.count >= 3
-    # Film mass is areal density times the envelope area (SPEC section 3).
+    # Film mass is areal density times the envelope area (docs/dimensional.md#si-scales).
     m = job.mission
     assert summary["film_mass_kg"] == pytest.approx(
         m.envelope.areal_density * summary["surface_area_m2"], rel=1e-12)
