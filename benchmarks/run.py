@@ -30,8 +30,9 @@ RESULTS = Path(__file__).with_name("results.md")
 def job_benchmark(repeat: int = 3) -> dict[str, Any]:
     """Time the whole default job and its stages (median of ``repeat``)."""
     from envelope.sizing import ascent_states
-    from export.job import cut_mission_gores, run_job, size_mission
+    from export.job import run_job
     from export.mission import example_mission
+    from export.mission_design import cut_mission_gores, size_mission
 
     mission = example_mission()
     with tempfile.TemporaryDirectory() as tmp:

@@ -18,8 +18,8 @@ from pathlib import Path
 
 from envelope.loads import load_table
 from envelope.sizing import size_balloon
-from export.job import size_mission
 from export.mission import load_mission
+from export.mission_design import size_mission
 
 HERE = Path(__file__).resolve().parent
 

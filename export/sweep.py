@@ -1,7 +1,7 @@
 """Trade studies (``balloon sweep``): size every payload x altitude x film of a mission.
 
 Each case is the mission file with ``payload.mass``, ``float.altitude`` and
-``envelope.areal_density`` replaced, sized by :func:`export.job.design_mission`
+``envelope.areal_density`` replaced, sized by :func:`export.mission_design.design_mission`
 (the same sizing, ascent, gores and loads as ``balloon design``, without the
 meshes, USD, drawings and files), so a row holds exactly the figures of that
 case's ``summary.json``. Cases run in parallel on worker processes
@@ -132,7 +132,7 @@ def run_case(mission: Mission, case: SweepCase) -> dict[str, Any]:
     """Size one case: its row (summary values, ``error`` empty) or its one-line error."""
     from envelope.errors import BalloonError
 
-    from .job import design_mission
+    from .mission_design import design_mission
 
     row = _failed(case)
     try:
@@ -184,7 +184,7 @@ def run_sweep(mission: Mission, cases: Sequence[SweepCase], jobs: int | None = N
     if mission.float.specific_buoyancy is not None:
         raise InputError("float.specific_buoyancy is set in the mission: it fixes b_d, so "
                          "a sweep over --altitude would not change it; remove the key")
-    from . import job  # noqa: F401 - imported once here, inherited by forked workers
+    from . import mission_design  # noqa: F401 - imported once here, inherited by forked workers
 
     n_jobs = (os.cpu_count() or 1) if jobs is None else check_int("--jobs", jobs, 1, 256)
     where = {c.index: i for i, c in enumerate(cases)}

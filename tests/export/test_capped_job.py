@@ -117,7 +117,7 @@ def test_same_mission_same_bytes(job, tmp_path):
 
 def test_tapes_with_a_film_width_settle_on_the_cut_count(tmp_path):
     """The tapes' weight needs N; from the film width N needs the shape: sized until it settles."""
-    from export.job import cut_mission_gores, size_mission
+    from export.mission_design import cut_mission_gores, size_mission
 
     text = CAPPED.read_text().replace("count = 159 ", "film_width = 2.6 # m, roll width\n# ")
     path = tmp_path / "film-width.toml"

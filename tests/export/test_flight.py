@@ -9,8 +9,9 @@ import pytest
 
 from envelope.loads import load_table, load_tables
 from envelope.sizing import ascent_states
-from export.job import LOAD_STATIONS, cut_mission_gores, job_summary, run_job, size_mission
+from export.job import run_job
 from export.mission import load_mission
+from export.mission_design import LOAD_STATIONS, cut_mission_gores, job_summary, size_mission
 from export.tables import ascent_table_csv, load_tables_json
 from tests import atm1976
 from tests.helpers import LIGHT

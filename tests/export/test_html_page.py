@@ -22,8 +22,9 @@ from envelope.errors import InputError
 from export.cli import main
 from export.html.svg_inline import inline_svg
 from export.html.viewer import MAX_FRAMES, MODULES, shown_frames, viewer_data
-from export.job import LOAD_STATIONS, run_job
+from export.job import run_job
 from export.mission import example_mission, load_mission
+from export.mission_design import LOAD_STATIONS
 from tests.helpers import light_mission_file
 
 VENDOR = Path(__file__).resolve().parents[2] / "export" / "vendor" / "three"

@@ -107,7 +107,7 @@ def test_rows_do_not_depend_on_the_process_count(swept, tmp_path):
 
 
 def test_an_unexpected_error_stays_in_its_row(monkeypatch):
-    import export.job as job
+    import export.mission_design as job
 
     real = job.design_mission
 
@@ -194,7 +194,7 @@ def test_sizing_chart_example_rows_balance_lift(tmp_path):
 def test_a_dead_worker_fails_its_cases_not_the_sweep(monkeypatch):
     import os
 
-    import export.job as job
+    import export.mission_design as job
 
     real = job.design_mission
 

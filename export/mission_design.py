@@ -1,0 +1,226 @@
+"""One mission designed, without writing a file: sizing, ascent, gores, loads, summary.
+
+:func:`design_mission` is what ``balloon design`` (:func:`export.job.run_job`)
+writes its files from and all a ``balloon sweep`` row needs, so a sweep row
+equals the summary of a single job by construction. The checks that bound a
+job (launch altitude, steps x gores) run here, before the ascent is solved.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from envelope.build import EnvelopeBuild
+from envelope.errors import InputError
+from envelope.limits import check_launch_altitude
+from envelope.loads import LoadTable, load_tables
+from envelope.planning import FreeLift, free_lift
+from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
+from envelope.stress import critical_figures
+from gores import GorePattern, cut_gores
+from gores.caps import cut_cap_pieces
+
+from .mission import Mission
+
+#: Stations of the dense design meridian the gores are cut from.
+GORE_STATIONS = 2001
+#: Stations of the load tables.
+LOAD_STATIONS = 101
+#: Stations of the meridians revolved into meshes and USD frames (the size limit).
+MESH_STATIONS = 81
+
+
+#: Largest ascent steps x gores of one job. The USD stage holds a mesh of
+#: MESH_STATIONS x gores points for every ascent step, and it dominates time,
+#: memory and output: measured here, 500 steps x 54 gores took 31 s, 1.2 GB and
+#: wrote 0.40 GB; 16 x 1000 took 24 s, 1.2 GB, 0.25 GB; 2000 x 54 took 93 s,
+#: 3.8 GB, 1.56 GB (linear beyond). 30000 keeps a job near the first two.
+JOB_SIZE_MAX = 30_000
+
+
+def check_job_size(steps: int, gores: int, gore_key: str = "gores.count") -> None:
+    """InputError naming ``ascent.steps`` and the gore key if steps x gores > JOB_SIZE_MAX."""
+    if steps * gores > JOB_SIZE_MAX:
+        raise InputError(
+            f"ascent.steps = {steps} with {gores} gores ({gore_key}) is too large a job: "
+            f"steps x gores = {steps * gores}; allowed: at most {JOB_SIZE_MAX} (the USD "
+            f"animation holds one mesh of {MESH_STATIONS} x gores points per step), e.g. "
+            f"ascent.steps <= {max(JOB_SIZE_MAX // gores, 2)} for {gores} gores",
+            key="ascent.steps")
+
+
+def envelope_build(mission: Mission, n_gores: int | None) -> EnvelopeBuild:
+    """The mission's caps, tapes and film properties; tapes only once the gore count is known."""
+    env, tapes = mission.envelope, mission.tapes
+    with_tapes = tapes is not None and n_gores is not None
+    return EnvelopeBuild(
+        caps=tuple((c.length, c.areal_density) for c in mission.caps),
+        tape_linear_density=tapes.linear_density if with_tapes else None,
+        tape_strength=tapes.strength if tapes is not None else None,
+        n_tapes=n_gores if with_tapes else None,
+        film_density=env.film_density, film_strength=env.film_strength)
+
+
+def _size(mission: Mission, build: EnvelopeBuild) -> SizedBalloon:
+    fl = mission.float
+    return size_balloon(mission.payload.mass, mission.envelope.areal_density,
+                        float_altitude=fl.altitude, gas=fl.gas, superheat=fl.superheat,
+                        specific_buoyancy=fl.specific_buoyancy, build=build)
+
+
+def size_mission(mission: Mission) -> SizedBalloon:
+    """The sized design shape of a mission, with its caps and tapes.
+
+    The tapes' weight needs the gore count; chosen from the film width, that
+    count depends on the shape: size, cut, and size again until it settles.
+    """
+    n = mission.gores.count
+    balloon = _size(mission, envelope_build(mission, n))
+    if mission.tapes is None or n is not None:
+        return balloon
+    for _ in range(_COUNT_ROUNDS):
+        n = cut_mission_gores(mission, balloon).count
+        if balloon.build.n_tapes == n:
+            return balloon
+        balloon = _size(mission, envelope_build(mission, n))
+    raise InputError(f"gores.film_width = {mission.gores.film_width:g} m: the gore count it "
+                     "gives does not settle with the tapes' weight; give gores.count",
+                     key="gores.film_width")
+
+
+#: Rounds of sizing and cutting for the gore count from the film width with tapes.
+_COUNT_ROUNDS = 4
+
+
+def cut_mission_gores(mission: Mission, balloon: SizedBalloon) -> GorePattern:
+    """The gore pattern of a mission's design shape."""
+    g = mission.gores
+    try:
+        return cut_gores(balloon.meridian(stations=GORE_STATIONS), count=g.count,
+                         film_width=g.film_width, seam_allowance=g.seam_allowance,
+                         base_fitting_radius=g.base_fitting_radius,
+                         apex_fitting_radius=g.apex_fitting_radius, width=g.width,
+                         station_spacing=g.station_spacing,
+                         areal_density=mission.envelope.areal_density,
+                         apex_end_allowance=g.apex_end_allowance,
+                         base_end_allowance=g.base_end_allowance)
+    except InputError as exc:
+        # Name the value as the mission file does ([gores] section).
+        if exc.key in type(g).model_fields:
+            raise InputError(f"gores.{exc}", key=f"gores.{exc.key}") from None
+        raise
+
+
+def fitting_radii(mission: Mission) -> dict[str, float]:
+    """The fitting radii as load-table keywords (film stress is reported outside them)."""
+    g = mission.gores
+    return dict(base_fitting_radius=g.base_fitting_radius,
+                apex_fitting_radius=g.apex_fitting_radius)
+
+
+@dataclass(frozen=True)
+class MissionDesign:
+    """The sized balloon of a mission with its ascent, gores and loads: ``summary.json``.
+
+    What :func:`run_job` writes its files from, and all a sweep row needs.
+    """
+
+    balloon: SizedBalloon = field(repr=False)
+    lift: FreeLift
+    states: tuple[AscentState, ...] = field(repr=False)
+    gores: GorePattern = field(repr=False)
+    tables: tuple[LoadTable, ...] = field(repr=False)
+    summary: dict = field(repr=False)
+
+
+def design_mission(mission: Mission,
+                   progress: Callable[[int], None] | None = None) -> MissionDesign:
+    """Size, solve the ascent, cut the gores and tabulate the loads of a mission (no files)."""
+    balloon = size_mission(mission)
+    lift = free_lift(balloon, mission.ascent.free_lift, mission.ascent.launch_altitude)
+    # Before the ascent is solved: it must be able to start there (the solver's tau range
+    # counts from where the balloon becomes full; distinct steps).
+    check_launch_altitude(mission.ascent.launch_altitude, mission.float.altitude,
+                          mission.ascent.steps, h_full=lift.full_altitude)
+    gores = cut_mission_gores(mission, balloon)
+    check_job_size(mission.ascent.steps, gores.count, "gores.film_width"
+                   if mission.gores.count is None else "gores.count")
+    states = ascent_states(balloon, mission.ascent_altitudes(), progress,
+                           full_altitude=lift.full_altitude)
+    tables = load_tables(balloon, states, n_tendons=gores.count, stations=LOAD_STATIONS,
+                         **fitting_radii(mission))
+    summary = job_summary(mission, balloon, states, tables, gores, lift)
+    return MissionDesign(balloon, lift, states, gores, tables, summary)
+
+
+def cut_mission_caps(mission: Mission, balloon: SizedBalloon,
+                     gores: GorePattern) -> tuple[GorePattern, ...]:
+    """The cap piece patterns of a mission's caps (empty without caps)."""
+    if not mission.caps:
+        return ()
+    return cut_cap_pieces(balloon.meridian(stations=GORE_STATIONS), gores,
+                          [(c.length, c.areal_density) for c in mission.caps])
+
+
+def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentState, ...],
+                tables: tuple[LoadTable, ...], gores: GorePattern,
+                lift: FreeLift | None = None) -> dict:
+    """The ``summary.json`` object (docs/outputs.md#summary-json keys first, SI units)."""
+    d = balloon.design
+    n = gores.count
+    float_state = states[-1]
+    si = balloon.scales
+    apex_total = si.ring_force(d.tension_apex)
+    worst = max(tables, key=lambda t: t.tendon_load_max)
+    out = {
+        "mission": mission.name,
+        "sigma": d.sigma,
+        "lambda_m": balloon.length_scale,
+        "volume_m3": balloon.volume,
+        "surface_area_m2": balloon.area,
+        "gore_length_m": gores.length,
+        "diameter_m": balloon.diameter,
+        "height_m": balloon.height,
+        "apex_tension_N": apex_total,
+        "apex_pressure_Pa": float_state.apex_pressure,
+        "n_gores": n,
+        "film_mass_kg": balloon.film_mass,
+    }
+    out.update({
+        "payload_mass_kg": balloon.payload_mass,
+        "areal_density_kg_m2": balloon.areal_density,
+        "float_altitude_m": balloon.float_altitude,
+        "gas": balloon.gas,
+        "specific_buoyancy_N_m3": balloon.specific_buoyancy,
+        "meridian_length_m": balloon.meridian_length,
+        "theta0_deg": math.degrees(d.theta0),
+        "gross_lift_N": balloon.gross_lift,
+        "gas_mass_kg": balloon.gas_mass,
+        "gore_max_width_m": gores.max_finished_width,
+        "gore_cut_width_m": gores.cut_width,
+        "gore_film_area_m2": gores.total_cut_area,
+        "gore_film_mass_kg": gores.film_mass,
+        "gore_edge_length_m": gores.edge_length,
+        "gore_cut_length_m": gores.cut_length,
+        "film_roll_length_m": gores.roll_length,
+        "film_waste_m2": gores.waste_area,
+        "film_waste_fraction": gores.waste_fraction,
+        "apex_tendon_load_N": si.tendon_load(d.tension_apex, n),
+        "base_tendon_load_N": si.tendon_load(d.tension_base, n),
+        "max_tendon_load_N": worst.tendon_load_max,
+        "max_tendon_load_s_m": worst.s_at_max,
+        "max_tendon_load_altitude_m": worst.altitude,
+        "max_cross_section_m2": max(s.cross_section for s in states),
+        "launch_altitude_m": states[0].altitude,
+        "launch_tau": states[0].tau,
+        "launch_volume_m3": states[0].volume,
+        "ascent_steps": len(states),
+    })
+    # The envelope as built: masses, and the critical tape and film figures over
+    # the float shape and every ascent altitude (the last state is the float shape).
+    out.update(critical_figures(balloon, tables))
+    if lift is not None:
+        out.update(lift.summary())
+    return out
