@@ -48,6 +48,11 @@ def _note(name: str) -> str:
     return FILE_NOTES.get(name, _CAP_NOTE if name.startswith("cap_") else "")
 
 
+def _quantity_table(title: str) -> list[str]:
+    """A section heading and the head of its quantity/value/unit table."""
+    return [f"## {title}", "", "| Quantity | Value | Unit |", "|:--|--:|:--|"]
+
+
 def _row(label: str, value: str, unit: str = "") -> str:
     return f"| {label} | {value} | {unit} |"
 
@@ -78,10 +83,7 @@ def report_markdown(summary: Mapping, states: Sequence[AscentState],
         f"floating at {s['float_altitude_m']:g} m on {s['gas']}, envelope areal density "
         f"{s['areal_density_kg_m2']:g} kg/m^2.",
         "",
-        "## Summary",
-        "",
-        "| Quantity | Value | Unit |",
-        "|:--|--:|:--|",
+        *_quantity_table("Summary"),
         _row("Shape factor Sigma", f"{s['sigma']:.5f}"),
         _row("Length scale lambda = (L/b_d)^(1/3)", f"{s['lambda_m']:.3f}", "m"),
         _row("Volume at float", f"{s['volume_m3']:,.0f}", "m^3"),
@@ -167,10 +169,7 @@ def _planning(s: Mapping, chart: PerformanceChart) -> list[str]:
     i = chart.design_index
     lines = [
         "",
-        "## Flight planning",
-        "",
-        "| Quantity | Value | Unit |",
-        "|:--|--:|:--|",
+        *_quantity_table("Flight planning"),
         _row("Free lift (fraction of payload + envelope weight)", f"{s['free_lift']:g}"),
         _row("Launch gas", f"{s['launch_gas_mass_kg']:,.2f}", "kg"),
         _row("Launch gas volume at the launch site", f"{s['launch_gas_volume_m3']:,.1f}", "m^3"),

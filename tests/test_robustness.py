@@ -223,17 +223,23 @@ def _home_cases(tmp_path: Path) -> dict[str, str]:
             "proc": "/proc/self/fdinfo"}
 
 
+def _design_with_home(home: str, tmp_path: Path, mission: Path, *flags: str):
+    """``balloon design MISSION`` in a real process with ``HOME=home`` and none of the
+    config-folder variables set (so the program must choose them itself)."""
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("MPLCONFIGDIR", "XDG_CONFIG_HOME", "XDG_CACHE_HOME")}
+    env["HOME"] = home
+    return subprocess.run([sys.executable, "-m", "export.cli", "design", str(mission), "--out",
+                           str(tmp_path / "out"), *flags], capture_output=True, text=True,
+                          env=env, cwd=tmp_path, timeout=300)
+
+
 @pytest.mark.parametrize("case", ["missing", "a-file", "proc"])
 def test_bad_input_with_an_unusable_home_prints_one_line(case, tmp_path):
     home = _home_cases(tmp_path)[case]
     bad = tmp_path / "bad.toml"
     bad.write_text(light_text(mass="-1.0"))
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("MPLCONFIGDIR", "XDG_CONFIG_HOME", "XDG_CACHE_HOME")}
-    env["HOME"] = home
-    proc = subprocess.run([sys.executable, "-m", "export.cli", "design", str(bad), "--out",
-                           str(tmp_path / "out")], capture_output=True, text=True, env=env,
-                          cwd=tmp_path, timeout=120)
+    proc = _design_with_home(home, tmp_path, bad)
     assert_one_line(proc.returncode, proc.stderr, EXIT_INPUT, "payload.mass")
     assert not Path(home).is_dir() or case == "proc"  # the missing HOME was not created
 
@@ -243,12 +249,7 @@ def test_a_whole_job_with_home_a_regular_file_is_silent(tmp_path):
     home = _home_cases(tmp_path)["a-file"]
     mission = tmp_path / "m.toml"
     mission.write_text(light_text(steps="2"))
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("MPLCONFIGDIR", "XDG_CONFIG_HOME", "XDG_CACHE_HOME")}
-    env["HOME"] = home
-    proc = subprocess.run([sys.executable, "-m", "export.cli", "design", str(mission), "--out",
-                           str(tmp_path / "out"), "--quiet"], capture_output=True, text=True,
-                          env=env, cwd=tmp_path, timeout=300)
+    proc = _design_with_home(home, tmp_path, mission, "--quiet")
     assert (proc.returncode, proc.stderr) == (0, "")
     assert (tmp_path / "out" / "gore.dxf").exists() and (tmp_path / "out" / "gore.png").exists()
 
