@@ -208,7 +208,9 @@ class Shape:
 
     @cached_property
     def weighted_area(self) -> float:
-        """``A_w = 2*pi*integral(omega ds)``: the envelope weight in units of ``Lam`` (section 10).
+        """``A_w = 2*pi*integral(omega ds)``: the envelope weight in units of ``Lam``.
+
+        See docs/model.md#caps-and-tapes.
 
         ``A_design`` for the plain film. The cap edges are mesh breaks, so the
         Gauss rule integrates each phase's smooth integrand.

@@ -7,7 +7,7 @@ in units of the gore film's ``2*pi*w_0*lambda``, is
 
 with cap ``k`` of areal weight ``rho_k * w_0`` reaching ``c_k`` down the
 meridian from the apex, and ``kappa = N*w_t/(2*pi*w_0*lambda)`` the load
-tapes. The model of section 2 keeps its form with ``Lam*r_d`` replaced by
+tapes. The model (docs/model.md#equations) keeps its form with ``Lam*r_d`` replaced by
 ``Lam*omega``. The cap edges split the meridian into phases: phase 0 from
 the base to the edge of the longest cap, then one phase per distinct cap
 length up to the apex. On each phase ``w(s)/w_0`` is constant.
