@@ -128,50 +128,57 @@ class SystemSet:
 
     # The residual checks return max |residual| only: converting a full
     # residual vector back to numpy would cost more than evaluating it.
+    def _system(self, name: str, extra_unknowns: int, parts: Callable[..., tuple[list, ca.SX]],
+                max_iter: int, abstol: float = 0.0) -> tuple[ca.Function, ca.Function]:
+        """A Newton solver and its residual check on the states plus ``extra_unknowns``.
+
+        ``parts(x, z)`` gives the residual pieces beyond the boundary conditions
+        and the parameter vector, from the state matrix ``x`` and the extra
+        unknowns ``z`` (the design length; a; a and ln tau).
+        """
+        ns = N_STATES * self.mesh.n_points
+        unknowns = ca.SX.sym("x", ns + extra_unknowns)
+        x = ca.reshape(unknowns[:ns], N_STATES, self.mesh.n_points)
+        equations, params, *more = parts(x, unknowns[ns:])
+        res = ca.vertcat(*equations, *_boundary_residual(x), *more)
+        return (_newton(name, unknowns, params, res, max_iter, abstol),
+                ca.Function(f"{name}_res", [unknowns, params], [ca.norm_inf(res)]))
+
+    # The residual checks return max |residual| only: converting a full
+    # residual vector back to numpy would cost more than evaluating it.
     @cached_property
     def _design(self) -> tuple[ca.Function, ca.Function]:
         # r_d is r itself, tau = 1, a = 0, the length is unknown.
-        ns, g = N_STATES * self.mesh.n_points, list(self.mesh.gauss_columns())
+        g = list(self.mesh.gauss_columns())
         lam = ca.SX.sym("lam")
         wp, extra = self._extra()
-        u = ca.SX.sym("u", ns + 1)
-        x = ca.reshape(u[:ns], N_STATES, self.mesh.n_points)
-        res = ca.vertcat(*self._equations(x, u[ns], lam, 1.0, 0.0, x[2, g], extra),
-                         *_boundary_residual(x))
-        p = ca.vertcat(lam, wp)
-        return (_newton("design", u, p, res, NEWTON_MAX_ITER),
-                ca.Function("design_res", [u, p], [ca.norm_inf(res)]))
+        return self._system("design", 1, lambda x, z: (
+            self._equations(x, z[0], lam, 1.0, 0.0, x[2, g], extra), ca.vertcat(lam, wp)),
+            NEWTON_MAX_ITER)
 
     @cached_property
     def _ascent(self) -> tuple[ca.Function, ca.Function]:
         # At a given tau; the length and r_d are those of the design.
         lam, length, log_tau, r_d = self._ascent_parameters()
         wp, extra = self._extra()
-        ns = N_STATES * self.mesh.n_points
-        v = ca.SX.sym("v", ns + 1)
-        x = ca.reshape(v[:ns], N_STATES, self.mesh.n_points)
-        res = ca.vertcat(*self._equations(x, length, lam, ca.exp(log_tau), v[ns], r_d, extra),
-                         *_boundary_residual(x))
-        p = ca.vertcat(lam, log_tau, length, r_d.T, wp)
-        return (_newton("ascent", v, p, res, STEP_MAX_ITER),
-                ca.Function("ascent_res", [v, p], [ca.norm_inf(res)]))
+        return self._system("ascent", 1, lambda x, z: (
+            self._equations(x, length, lam, ca.exp(log_tau), z[0], r_d, extra),
+            ca.vertcat(lam, log_tau, length, r_d.T, wp)), STEP_MAX_ITER)
 
     @cached_property
     def _arclength(self) -> tuple[ca.Function, ca.Function]:
         # Pseudo-arclength in the plane (a, ln tau): ln tau is an unknown too.
         lam, length, _, r_d = self._ascent_parameters()
         wp, extra = self._extra()
-        ns = N_STATES * self.mesh.n_points
-        w = ca.SX.sym("w", ns + 2)
-        x = ca.reshape(w[:ns], N_STATES, self.mesh.n_points)
-        a, log_tau = w[ns], w[ns + 1]
         prev, tangent, step = ca.SX.sym("prev", 2), ca.SX.sym("tangent", 2), ca.SX.sym("step")
-        arc_eq = tangent[0] * (a - prev[0]) + tangent[1] * (log_tau - prev[1]) - step
-        res = ca.vertcat(*self._equations(x, length, lam, ca.exp(log_tau), a, r_d, extra),
-                         *_boundary_residual(x), arc_eq)
-        p = ca.vertcat(lam, length, r_d.T, wp, prev, tangent, step)
-        return (_newton("arclength", w, p, res, PATH_MAX_ITER, PATH_ABSTOL),
-                ca.Function("arc_res", [w, p], [ca.norm_inf(res)]))
+
+        def parts(x: ca.SX, z: ca.SX) -> tuple[list, ca.SX, ca.SX]:
+            a, log_tau = z[0], z[1]
+            arc_eq = tangent[0] * (a - prev[0]) + tangent[1] * (log_tau - prev[1]) - step
+            return (self._equations(x, length, lam, ca.exp(log_tau), a, r_d, extra),
+                    ca.vertcat(lam, length, r_d.T, wp, prev, tangent, step), arc_eq)
+
+        return self._system("arclength", 2, parts, PATH_MAX_ITER, PATH_ABSTOL)
 
     def _ascent_parameters(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
         """Symbols Lam, l, ln tau and r_d (a row at the Gauss columns)."""
