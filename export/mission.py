@@ -229,7 +229,8 @@ class Mission(_Table):
     when the file has no ``[tapes]``.
     """
 
-    name: Text = Field(description="Mission name, used in the report, summary and drawings.")
+    name: Text = Field(description="Mission name, used in the report, summary and drawings.",
+                       json_schema_extra={"shown_default": "file name stem"})
     revision: Text = Field("1", description="Design revision, printed in the drawings' title "
                                             "blocks.")
     payload: PayloadSpec

@@ -139,10 +139,13 @@ def key_specs(model: type[BaseModel], prefix: str = "", table: str = "") -> tupl
             out += key_specs(sub, f"{path}[]." if held == "array" else f"{path}.", inner)
             continue
         kind = _toml_type(field.annotation)
-        required = field.default is PydanticUndefined and field.default_factory is None
         extra = field.json_schema_extra or {}
-        out.append(KeySpec(path, kind, extra.get("unit", ""),
-                           None if required else field.default, _allowed(field, kind),
+        # A key the parser fills in when absent (the name) shows what it fills in.
+        shown = extra.get("shown_default")
+        required = (field.default is PydanticUndefined and field.default_factory is None
+                    and shown is None)
+        default = shown if shown is not None else (None if required else field.default)
+        out.append(KeySpec(path, kind, extra.get("unit", ""), default, _allowed(field, kind),
                            field.description or "", required, table))
     return tuple(out)
 

@@ -128,7 +128,7 @@ def test_defaults_of_minimal_mission() -> None:
             continue
         if key and not spec.required and spec.default is not None:
             assert getattr(getattr(m, sec), key) == spec.default, spec.path
-        elif not key and spec.default is not None:
+        elif not key and spec.path != "name":  # the name's default is tested above
             assert getattr(m, sec) == spec.default, spec.path
 
 
