@@ -31,7 +31,7 @@ from pydantic_core import PydanticCustomError
 
 from envelope import atmosphere
 from envelope.errors import InputError
-from gores.pattern import MAX_GORES
+from gores.pattern import MAX_GORES, WIDTH_MODES
 
 from .mission_errors import KeySpec, first_error, key_specs, show_path
 from .readfile import parse_toml, read_mission_bytes
@@ -41,7 +41,10 @@ from .readfile import parse_toml, read_mission_bytes
 DEFAULT_FILM_WIDTH: float = 2.6
 #: Largest number of reported ascent altitudes.
 MAX_ASCENT_STEPS: int = 500
-GASES: tuple[str, ...] = tuple(atmosphere.GAS_MOLAR_MASS)
+#: The lift gases the atmosphere model knows, and the finished-width modes of the
+#: gore module: the schema takes both from their owners.
+GasName = Literal[tuple(atmosphere.GAS_MOLAR_MASS)]  # type: ignore[valid-type]
+WidthMode = Literal[WIDTH_MODES]  # type: ignore[valid-type]
 
 
 def _whole(value: object) -> object:
@@ -134,7 +137,7 @@ class FloatSpec(_Table):
     altitude: float = _num(unit="m", gt=0.0, le=atmosphere.ALTITUDE_MAX,
                            meaning="Float (design) altitude, geometric, U.S. Standard "
                                    "Atmosphere 1976.")
-    gas: Literal["helium", "hydrogen"] = Field("helium", description="Lift gas.")
+    gas: GasName = Field("helium", description="Lift gas.")
     superheat: float = _num(0.0, unit="K", ge=0.0, le=atmosphere.SUPERHEAT_MAX,
                             meaning="Gas temperature above the ambient air at float (warmer "
                                     "gas lifts more).")
@@ -180,7 +183,7 @@ class GoreSpec(_Table):
     base_end_allowance: float = _num(0.0, unit="m", ge=0.0, le=5.0,
                                      meaning="Extra gore length beyond the base trim, for "
                                              "clamping in the fitting.")
-    width: Literal["arc", "chord"] = Field(
+    width: WidthMode = Field(
         "arc", description="Finished gore width: arc 2*pi*r/N, or chord 2*r*sin(pi/N).")
     station_spacing: float = _num(1.0, unit="m", ge=0.01, le=1000.0,
                                   meaning="Spacing of the station marks along the gore (arc "

@@ -365,3 +365,14 @@ def test_with_values_returns_a_new_checked_mission() -> None:
     assert m.ascent.steps == 24 and edited.gores == m.gores and edited.name == m.name
     with pytest.raises(InputError, match=r"ascent.steps = 1 is out of range"):
         m.with_values(ascent__steps=1)
+
+
+def test_choices_come_from_their_owners() -> None:
+    """The gases are the atmosphere model's and the width modes the gore module's."""
+    from gores.pattern import WIDTH_MODES
+
+    specs = {k.path: k for k in mi.MISSION_KEYS}
+    assert specs["float.gas"].allowed == " or ".join(atmosphere.GAS_MOLAR_MASS)
+    assert specs["gores.width"].allowed == " or ".join(WIDTH_MODES)
+    for gas in atmosphere.GAS_MOLAR_MASS:
+        assert mi.parse_mission(with_key(MINIMAL, "float.gas", gas)).float.gas == gas
