@@ -6,12 +6,19 @@ occurred postprocessing module" and carries on; CasADi turns it into a
 RuntimeError). The handler therefore also records the signal, and
 :func:`check_interrupt` raises again at the points that must not be passed
 after an interrupt: before a commit of files, and before reporting success.
+
+An interrupt can also land inside a finaliser or a weakref callback, where
+Python cannot raise it and prints "Exception ignored in ..." with a
+traceback instead. While the handlers are installed, such an unraisable
+interrupt is dropped silently (it is recorded, and :func:`check_interrupt`
+stops the run); every other unraisable exception is reported as before.
 """
 
 from __future__ import annotations
 
 import contextlib
 import signal
+import sys
 import threading
 from collections.abc import Callable, Iterator
 
@@ -30,10 +37,20 @@ def install() -> Callable[[], None]:
             continue  # ignored on purpose (nohup, a background job): keep it so
         old[sig] = handler
         signal.signal(sig, _interrupt)
+    old_hook = sys.unraisablehook
+
+    def quiet_interrupts(unraisable: object) -> None:
+        if _received and isinstance(getattr(unraisable, "exc_value", None),
+                                    KeyboardInterrupt):
+            return  # recorded: check_interrupt ends the run with its one line
+        old_hook(unraisable)  # type: ignore[arg-type]
+
+    sys.unraisablehook = quiet_interrupts
 
     def undo() -> None:
         for sig, handler in old.items():
             signal.signal(sig, handler)
+        sys.unraisablehook = old_hook
         _received.clear()
 
     return undo
