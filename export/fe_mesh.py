@@ -21,6 +21,7 @@ Everything is SI: m, N, Pa, kg/m^3.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -143,6 +144,24 @@ class GoreMesh:
         return out
 
 
+def _graded_knots(s_lo: float, s_hi: float, h_max: float, radius: Callable[[float], float],
+                  r_max: float, grading: float) -> list[float]:
+    """Rows near the two fittings, spaced so that an element is at most ``grading``
+    times as elongated as those of the widest band: ``h <= grading*h_max*r(s)/r_max``."""
+    knots: list[float] = []
+    for start, sign in ((s_lo, 1.0), (s_hi, -1.0)):
+        s = start
+        for _ in range(10_000):
+            h = grading * h_max * radius(s) / r_max
+            if h >= h_max:
+                break
+            s += sign * h
+            if not s_lo < s < s_hi:
+                break
+            knots.append(s)
+    return knots
+
+
 def _rows(s_lo: float, s_hi: float, along: int, edges: list[float]) -> np.ndarray:
     """Row arc lengths: evenly spaced, at most (s_hi - s_lo)/along apart, with a row on
     every edge in ``edges`` (each stretch between edges divided evenly)."""
@@ -159,7 +178,8 @@ def _rows(s_lo: float, s_hi: float, along: int, edges: list[float]) -> np.ndarra
 
 def gore_mesh(balloon: SizedBalloon, gores: GorePattern, *, film_modulus: float,
               film_poisson: float = FILM_POISSON, tape_stiffness: float | None = None,
-              across: int = ACROSS, along: int = ALONG) -> GoreMesh:
+              across: int = ACROSS, along: int = ALONG,
+              grading: float | None = None) -> GoreMesh:
     """Mesh one gore of a sized balloon's float shape.
 
     Parameters
@@ -182,6 +202,10 @@ def gore_mesh(balloon: SizedBalloon, gores: GorePattern, *, film_modulus: float,
     along : int
         Elements along the meridian (the longest is ``length/along`` long; the cap
         edges add rows), in [4, 2000].
+    grading : float, optional
+        Close the rows up near the fittings so that no element there is more than
+        this many times as elongated as those of the widest band, in [1, 100]
+        (about 20 more rows at 3 for capped.toml); None: evenly spaced rows.
 
     Returns
     -------
@@ -204,6 +228,8 @@ def gore_mesh(balloon: SizedBalloon, gores: GorePattern, *, film_modulus: float,
         raise InputError(f"across = {across} is odd; allowed: an even number in [2, 64]",
                          key="across")
     along = check_int("along", along, 4, 2000)
+    if grading is not None:
+        grading = check_real("grading", grading, 1.0, 100.0)
     build = balloon.build
     has_tapes = build is not None and build.has_tapes
     w_t = 0.0
@@ -226,6 +252,13 @@ def gore_mesh(balloon: SizedBalloon, gores: GorePattern, *, film_modulus: float,
 
     half = math.pi / n
     edges = [length_m - c for c, _ in (build.caps if build is not None else ())]
+    if grading is not None:
+        def radius(s: float) -> float:
+            return float(design.sample(np.array([s / si_len])).r[0] * si_len)
+
+        h_max = (gores.s_apex - gores.s_base) / along
+        edges += _graded_knots(gores.s_base, gores.s_apex, h_max, radius,
+                               float(design.r_max * si_len), grading)
     row_s = _rows(gores.s_base, gores.s_apex, along, edges)
     rows = row_s.size
     n_el = (rows - 1) * across

@@ -183,6 +183,29 @@ def test_rows_lie_on_the_cap_edges_and_caps_are_thicker(capped):
     assert np.allclose(mesh.thickness[s > length - 25.0], 3 * t0)
 
 
+def _elongation(mesh) -> np.ndarray:
+    """Length over width of each band's elements (the width at the band's wider row)."""
+    rows = mesh.nodes.reshape(mesh.rows, mesh.across + 1, 3)
+    width = np.linalg.norm(rows[:, 1] - rows[:, 0], axis=1)
+    return np.diff(mesh.row_s) / np.maximum(width[1:], width[:-1])
+
+
+def test_graded_rows_bound_the_elements_near_the_fittings(capped):
+    even, graded = _mesh(capped), _mesh(capped, grading=3.0)
+
+    def yardstick(mesh):  # the elongation of the band at the widest parallel
+        r = np.hypot(mesh.nodes[:: mesh.across + 1, 0], mesh.nodes[:: mesh.across + 1, 1])
+        return _elongation(mesh)[min(np.argmax(r), mesh.rows - 2)]
+
+    assert np.max(_elongation(even)) > 9 * yardstick(even)  # the long thin ends (117 vs 12.2)
+    assert np.max(_elongation(graded)) <= 3.0 * yardstick(graded) * (1 + 1e-9)
+    # Grading only shortens elements, and the caps' edges stay rows.
+    assert np.max(np.diff(graded.row_s)) <= np.max(np.diff(even.row_s)) * (1 + 1e-12)
+    assert graded.rows > even.rows
+    for c, _ in CAPS:
+        assert np.min(np.abs(graded.row_s - (capped[0].meridian_length - c))) < 1e-9
+
+
 def _area(mesh) -> float:
     return mesh.n_gores * np.linalg.norm(_areas(mesh.nodes, mesh.film), axis=1).sum()
 
@@ -197,7 +220,8 @@ def test_the_film_area_converges_at_second_order(capped):
 @pytest.mark.parametrize("kw, key", [
     ({"across": 3}, "across"), ({"across": 1}, "across"), ({"along": 2}, "along"),
     ({"film_modulus": -1.0}, "film_modulus"), ({"film_poisson": 0.5}, "film_poisson"),
-    ({"tape_stiffness": None}, "tape_stiffness")])
+    ({"tape_stiffness": None}, "tape_stiffness"), ({"grading": 0.5}, "grading"),
+    ({"grading": float("nan")}, "grading")])
 def test_bad_mesh_input_names_the_argument(capped, kw, key):
     balloon, gores = capped
     args = {"film_modulus": 3.0e8, "tape_stiffness": 2.0e4} | kw
