@@ -25,11 +25,13 @@ import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from envelope.atmosphere import G0
+from envelope.atmosphere import G0, air_temperature
 from envelope.errors import ConvergenceError, InputError
+from envelope.film import FilmTable
 from envelope.lobe import lobe_radius
 from envelope.profile import readonly
 from envelope.sizing import SizedBalloon
@@ -47,6 +49,9 @@ from export.fe_deck import fe_deck
 from export.fe_mesh import ACROSS, ALONG, FILM_POISSON, GoreMesh, gore_mesh
 from gores.result import GorePattern
 
+if TYPE_CHECKING:
+    from .mission import Mission
+
 #: Default wall time of one ccx run, s, and the threads it may use.
 TIMEOUT, THREADS = 600.0, 1
 #: Stiffness of the ground springs of the first step per unit of the mesh's mean nodal
@@ -60,7 +65,9 @@ MESSAGE_LINES = 12
 #: Columns of the comparison table, in order (SI units; rel_* are fractions).
 COLUMNS = ("station", "s", "tape_force_fe", "tape_force_model", "rel_tape_force",
            "film_meridional_fe", "film_meridional_model", "rel_film_meridional",
-           "film_hoop_fe", "film_hoop_model", "rel_film_hoop")
+           "film_hoop_fe", "film_hoop_model", "rel_film_hoop",
+           "tape_strain_fe", "film_strain_fe", "strain_model", "lobe_bulge_fe",
+           "seam_radial_fe", "meridional_curvature", "film_principal_fe")
 
 
 @dataclass(frozen=True)
@@ -83,6 +90,24 @@ class FeaComparison:
         (FE - model) over the model's larger principal stress there: the hoop
         stress of a tapeless envelope is 0 in the model, so it is measured
         against what a design check compares with the strength.
+    tape_strain_fe, film_strain_fe : ndarray
+        FE meridional strain (stretch of the line between two rows of nodes) of
+        the seams (the tapes' line; with or without tapes) and of the gore's
+        centre line.
+    strain_model : ndarray
+        The model's one meridional strain of tapes and film (strain compatibility).
+    lobe_bulge_fe : ndarray
+        How far the gore's centre line moved out from the surface through the two
+        seams (normal to the deformed seam line, in its meridian plane), m.
+    seam_radial_fe : ndarray
+        Radial displacement of the seams, m (negative: towards the axis).
+    meridional_curvature : ndarray
+        |d theta/d s| of the design shape, 1/m: shell kinematics make the centre
+        line's strain the seams' plus ``lobe_bulge_fe*meridional_curvature``
+        (docs/fea.md#why-the-sharing-differs).
+    film_principal_fe : ndarray
+        The largest in-plane principal stress of the band's film elements, Pa
+        (what a design check compares with the film's strength).
     reaction : float
         The support's vertical reaction over the gore's share of the payload
         (a check of the balance of the loads: near 0).
@@ -103,6 +128,13 @@ class FeaComparison:
     rel_tape_force: np.ndarray
     rel_film_meridional: np.ndarray
     rel_film_hoop: np.ndarray
+    tape_strain_fe: np.ndarray
+    film_strain_fe: np.ndarray
+    strain_model: np.ndarray
+    lobe_bulge_fe: np.ndarray
+    seam_radial_fe: np.ndarray
+    meridional_curvature: np.ndarray
+    film_principal_fe: np.ndarray
     reaction: float
     run_time: float
     n_elements: int
@@ -128,12 +160,27 @@ class FeaComparison:
         return {name: float(np.max(np.abs(getattr(self, name)[m])))
                 for name in ("rel_tape_force", "rel_film_meridional", "rel_film_hoop")}
 
+    def peaks(self) -> dict[str, tuple[float, float]]:
+        """(FE, model) largest tape force (N) and film stress (Pa) in the middle of the meridian.
+
+        The film's is the larger in-plane principal stress: the FE's largest over the
+        elements, the model's the larger of its meridional and hoop stress.
+        """
+        m = self.middle
+        model_film = np.maximum(self.film_meridional_model, self.film_hoop_model)
+        return {"tape_force": (float(np.max(self.tape_force_fe[m])),
+                               float(np.max(self.tape_force_model[m]))),
+                "film_stress": (float(np.max(self.film_principal_fe[m])),
+                                float(np.max(model_film[m])))}
+
     def csv(self) -> str:
-        """The table as CSV text: a header of :data:`COLUMNS`, one row per station."""
+        """The table as CSV text: a header of :data:`COLUMNS` and ``compared`` (1 in the
+        middle of the meridian, 0 near the fittings), one row per station."""
         cols = [self.station] + [getattr(self, c) for c in COLUMNS[1:]]
-        lines = [",".join(COLUMNS)]
-        for row in zip(*cols, strict=True):
-            lines.append(",".join([str(int(row[0]))] + [f"{v:.6g}" for v in row[1:]]))
+        lines = [",".join((*COLUMNS, "compared"))]
+        for row, mid in zip(zip(*cols, strict=True), self.middle, strict=True):
+            lines.append(",".join([str(int(row[0]))] + [f"{v:.6g}" for v in row[1:]]
+                                  + [str(int(mid))]))
         return "\n".join(lines) + "\n"
 
 
@@ -154,6 +201,32 @@ class FeaOutcome:
     deck: str
     comparison: FeaComparison | None
     message: str
+
+
+def float_film(mission: Mission) -> tuple[float, float, float] | None:
+    """The film at float: (air temperature K, modulus Pa, strength Pa) of the mission's
+    ``envelope.film_table`` at the float altitude's 1976 air temperature; None without a table."""
+    rows = mission.envelope.film_table
+    if not rows:
+        return None
+    table = FilmTable(tuple((r.temperature, r.modulus, r.strength) for r in rows))
+    t = float(air_temperature(mission.float.altitude))
+    return t, table.modulus(t), table.strength(t)
+
+
+def float_film_modulus(mission: Mission) -> float:
+    """The deck's default film modulus, Pa: :func:`float_film`'s.
+
+    Raises
+    ------
+    InputError
+        The mission has no ``envelope.film_table``.
+    """
+    film = float_film(mission)
+    if film is None:
+        raise InputError("the mission has no envelope.film_table: the FE check needs the "
+                         "film's modulus", key="envelope.film_table")
+    return film[1]
 
 
 def model_stations(balloon: SizedBalloon, mesh: GoreMesh, s: np.ndarray,
@@ -208,9 +281,13 @@ def _fe_stations(mesh: GoreMesh, res: CcxResults) -> dict[str, np.ndarray]:
     e_h /= np.linalg.norm(e_h, axis=1)[:, None]
     s_m = np.einsum("ei,eij,ej->e", e_m, sig, e_m)
     s_h = np.einsum("ei,eij,ej->e", e_h, sig, e_h)
+    s_mh = np.einsum("ei,eij,ej->e", e_m, sig, e_h)
+    principal = 0.5 * (s_m + s_h) + np.hypot(0.5 * (s_m - s_h), s_mh)
     bands = mesh.rows - 1
     out = {"film_meridional": s_m.reshape(bands, mesh.across).mean(axis=1),
-           "film_hoop": s_h.reshape(bands, mesh.across).mean(axis=1)}
+           "film_hoop": s_h.reshape(bands, mesh.across).mean(axis=1),
+           "film_principal": principal.reshape(bands, mesh.across).max(axis=1)}
+    out.update(_lobe_kinematics(mesh, x))
     if mesh.tape_stiffness is None:
         out["tape_force"] = np.zeros(bands)
     else:
@@ -219,6 +296,47 @@ def _fe_stations(mesh: GoreMesh, res: CcxResults) -> dict[str, np.ndarray]:
         f = mesh.tape_stiffness * (l1 / l0 - 1.0)
         out["tape_force"] = f.reshape(2, bands).mean(axis=0)
     return out
+
+
+def _lobe_kinematics(mesh: GoreMesh, x: np.ndarray) -> dict[str, np.ndarray]:
+    """Seam and centre-line strains, the lobe's bulge and the seams' radial motion, per band.
+
+    ``x`` is the deformed node array. The bulge is the centre line's offset from
+    the seam line, normal to the seam line in the (radius, z) half-plane, minus the
+    same offset before loading (zero for an arc-width gore on the surface).
+    """
+    rows, k = mesh.rows, mesh.across + 1
+    before, after = mesh.nodes.reshape(rows, k, 3), x.reshape(rows, k, 3)
+    mid = mesh.across // 2
+
+    def strain(col: int) -> np.ndarray:
+        l0 = np.linalg.norm(np.diff(before[:, col], axis=0), axis=1)
+        return np.asarray(np.linalg.norm(np.diff(after[:, col], axis=0), axis=1) / l0 - 1.0)
+
+    def offset(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        rho = np.hypot(p[..., 0], p[..., 1])
+        seam = np.column_stack([rho[:, 0], p[:, 0, 2]])
+        tangent = np.gradient(seam, mesh.row_s, axis=0)
+        tangent /= np.linalg.norm(tangent, axis=1)[:, None]
+        outward = np.column_stack([tangent[:, 1], -tangent[:, 0]])
+        rel = np.column_stack([rho[:, mid], p[:, mid, 2]]) - seam
+        return np.sum(rel * outward, axis=1), rho[:, 0]
+
+    (w0, rho0), (w1, rho1) = offset(before), offset(after)
+    bulge, radial = w1 - w0, rho1 - rho0  # at the rows; the bands' values are the means
+    return {"tape_strain": 0.5 * (strain(0) + strain(mesh.across)), "film_strain": strain(mid),
+            "lobe_bulge": 0.5 * (bulge[1:] + bulge[:-1]),
+            "seam_radial": 0.5 * (radial[1:] + radial[:-1])}
+
+
+def _curvature(balloon: SizedBalloon, s: np.ndarray) -> np.ndarray:
+    """|d theta/d s| of the design shape at arc lengths ``s`` (m), 1/m (central differences)."""
+    lam = balloon.length_scale
+    h = 1e-4 * balloon.meridian_length
+    lo = np.clip(s - h, 0.0, balloon.meridian_length)
+    hi = np.clip(s + h, 0.0, balloon.meridian_length)
+    dtheta = balloon.design.sample(hi / lam).theta - balloon.design.sample(lo / lam).theta
+    return np.asarray(np.abs(dtheta) / (hi - lo))
 
 
 def compare(balloon: SizedBalloon, mesh: GoreMesh, res: CcxResults,
@@ -243,7 +361,11 @@ def compare(balloon: SizedBalloon, mesh: GoreMesh, res: CcxResults,
         film_meridional_fe=fe["film_meridional"],
         film_meridional_model=model["film_meridional"], film_hoop_fe=fe["film_hoop"],
         film_hoop_model=model["film_hoop"], rel_tape_force=rel_tape, rel_film_meridional=rel_m,
-        rel_film_hoop=rel_h, reaction=float(res.reaction[2] * mesh.n_gores / mesh.payload_weight),
+        rel_film_hoop=rel_h, tape_strain_fe=fe["tape_strain"], film_strain_fe=fe["film_strain"],
+        strain_model=model["film_meridional"] / mesh.film_modulus,
+        lobe_bulge_fe=fe["lobe_bulge"], seam_radial_fe=fe["seam_radial"],
+        meridional_curvature=_curvature(balloon, s), film_principal_fe=fe["film_principal"],
+        reaction=float(res.reaction[2] * mesh.n_gores / mesh.payload_weight),
         run_time=run_time, n_elements=int(mesh.film.shape[0]))
 
 
@@ -295,7 +417,8 @@ def stabilisation(mesh: GoreMesh) -> float:
 
 def fea_check(balloon: SizedBalloon, gores: GorePattern, *, film_modulus: float,
               tape_stiffness: float | None = None, film_poisson: float = FILM_POISSON,
-              across: int = ACROSS, along: int = ALONG, title: str = "balloon",
+              across: int = ACROSS, along: int = ALONG, grading: float | None = None,
+              title: str = "balloon",
               timeout: float = TIMEOUT, threads: int = THREADS,
               ccx: str | None = None) -> FeaOutcome:
     """Deck, ccx run and comparison of one balloon's float stresses.
@@ -312,6 +435,8 @@ def fea_check(balloon: SizedBalloon, gores: GorePattern, *, film_modulus: float,
         In [0, 0.5).
     across, along : int
         Mesh density (see :func:`export.fe_mesh.gore_mesh`).
+    grading : float, optional
+        Rows closed up near the fittings (see :func:`export.fe_mesh.gore_mesh`).
     title : str
         The deck's heading.
     timeout : float
@@ -333,7 +458,8 @@ def fea_check(balloon: SizedBalloon, gores: GorePattern, *, film_modulus: float,
         ccx failed or did not converge (its last messages in the text).
     """
     mesh = gore_mesh(balloon, gores, film_modulus=film_modulus, film_poisson=film_poisson,
-                     tape_stiffness=tape_stiffness, across=across, along=along)
+                     tape_stiffness=tape_stiffness, across=across, along=along,
+                     grading=grading)
     deck = fe_deck(mesh, title=title, stabilisation=stabilisation(mesh))
     exe = ccx if ccx is not None else shutil.which("ccx")
     if exe is None:

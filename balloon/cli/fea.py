@@ -17,6 +17,7 @@ from ._common import number
 HELP = "finite-element check of the float stresses (CalculiX deck, run, comparison)"
 
 if TYPE_CHECKING:
+    from ..fea import FeaComparison
     from ..mission import Mission
 
 
@@ -36,6 +37,10 @@ def add_args(p: argparse.ArgumentParser) -> None:
                    help="elements across one gore, even (default 4)")
     p.add_argument("--along", default=None, metavar="N",
                    help="elements along the meridian (default 24; the cap edges add rows)")
+    p.add_argument("--grading", default=None, metavar="G",
+                   help="close the rows up near the fittings so that no element there is "
+                        "more than G times as elongated as at the widest band, in [1, 100] "
+                        "(default: evenly spaced rows; 3 helps decks finer than 4 across)")
     p.add_argument("--timeout", default="600", metavar="S",
                    help="wall time ccx may take, s (default 600)")
     p.add_argument("--threads", default="1", metavar="N", help="threads ccx may use (default 1)")
@@ -55,18 +60,36 @@ def _whole(name: str, text: str | None, default: int, low: int, high: int) -> in
 
 def _film_modulus(text: str | None, mission: Mission) -> float:
     """``--film-modulus``, or the film table's modulus at the float altitude's air temperature."""
-    from envelope.atmosphere import air_temperature
     from envelope.errors import InputError
-    from envelope.film import FilmTable
+
+    from ..fea import float_film
 
     if text is not None:
         return number("--film-modulus", text, 1.0, 1e12)
-    rows = mission.envelope.film_table
-    if not rows:
+    film = float_film(mission)
+    if film is None:
         raise InputError("--film-modulus is needed: the mission has no envelope.film_table; "
                          "allowed range [1, 1e12] Pa")
-    table = FilmTable(tuple((r.temperature, r.modulus, r.strength) for r in rows))
-    return table.modulus(float(air_temperature(mission.float.altitude)))
+    return film[1]
+
+
+def _safety_line(c: FeaComparison, mission: Mission) -> str | None:
+    """The safety factors at float by both methods (middle of the meridian), or None."""
+    parts = []
+    peaks = c.peaks()
+    strength = mission.tapes.strength if mission.tapes is not None else None
+    if strength is not None:
+        fe, model = peaks["tape_force"]
+        parts.append(f"tape {strength / fe:.2f} FE, {strength / model:.2f} model")
+    from ..fea import float_film
+
+    film = float_film(mission)
+    if film is not None:
+        fe, model = peaks["film_stress"]
+        parts.append(f"film {film[2] / fe:.2f} FE, {film[2] / model:.2f} model (largest "
+                     f"principal stress {fe / 1e6:.3g} and {model / 1e6:.3g} MPa against "
+                     f"{film[2] / 1e6:.3g} MPa at {film[0]:.1f} K)")
+    return f"safety factors at float, middle 80%: {'; '.join(parts)}" if parts else None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -93,14 +116,15 @@ def run(args: argparse.Namespace) -> int:
     poisson = number("--poisson", args.poisson, 0.0, 0.499999)
     across = _whole("--across", args.across, ACROSS, 2, 64)
     along = _whole("--along", args.along, ALONG, 4, 2000)
+    grading = None if args.grading is None else number("--grading", args.grading, 1.0, 100.0)
     timeout = number("--timeout", args.timeout, 1.0, 86400.0)
     threads = _whole("--threads", args.threads, 1, 1, 256)
     check_output(args.out)
     balloon = size_mission(mission)
     gores = cut_mission_gores(mission, balloon)
     outcome = fea_check(balloon, gores, film_modulus=modulus, tape_stiffness=stiffness,
-                        film_poisson=poisson, across=across, along=along, title=mission.name,
-                        timeout=timeout, threads=threads)
+                        film_poisson=poisson, across=across, along=along, grading=grading,
+                        title=mission.name, timeout=timeout, threads=threads)
     products = {"balloon.inp": outcome.deck.encode()}
     c = outcome.comparison
     if c is not None:
@@ -109,9 +133,15 @@ def run(args: argparse.Namespace) -> int:
         keys = ("tape_force", "film_meridional", "film_hoop")
         fe = {k: getattr(c, f"{k}_fe") for k in keys if k != "tape_force" or has_tapes}
         model = {k: getattr(c, f"{k}_model") for k in keys}
+        fe["film_strain"], model["strain"] = c.film_strain_fe, c.strain_model
+        if has_tapes:
+            fe["tape_strain"] = c.tape_strain_fe
         products["fea_comparison.csv"] = c.csv().encode()
         products["fea_comparison.png"] = fea_png(
             c.s, c.middle, fe, model, title=f"{mission.name}: FE check at float")
     files = write_files(args.out, products, create=True)
     print(f"{mission.name}: {outcome.message}; {', '.join(str(f) for f in files)}")
+    line = _safety_line(c, mission) if c is not None else None
+    if line is not None:
+        print(f"{mission.name}: {line}")
     return 0

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import re
 import shutil
 import stat
+import tomllib
+from pathlib import Path
 
+import numpy as np
 import pytest
 
 from tests.helpers import EXAMPLES, assert_one_line, run_cli
@@ -47,7 +51,8 @@ def test_a_failing_ccx_is_exit_3_with_its_messages_and_writes_nothing(monkeypatc
     (["--film-modulus", "-1"], "--film-modulus"),
     (["--film-modulus", "3e8", "--tape-stiffness", "-5"], "--tape-stiffness"),
     (["--film-modulus", "3e8", "--tape-stiffness", "2e4", "--across", "3"], "across"),
-    (["--film-modulus", "3e8", "--tape-stiffness", "2e4", "--timeout", "0"], "--timeout")])
+    (["--film-modulus", "3e8", "--tape-stiffness", "2e4", "--timeout", "0"], "--timeout"),
+    (["--grading", "0.5"], "--grading"), (["--grading", "nan"], "--grading")])
 def test_bad_input_is_exit_2_naming_the_value(tmp_path, capsys, argv, word):
     out = tmp_path / "out"
     code, _, err = run_cli(["fea", CAPPED, "--out", str(out), *argv], capsys)
@@ -65,6 +70,17 @@ def test_with_ccx_it_writes_deck_table_and_figure(tmp_path, capsys):
     assert names == ["balloon.inp", "fea_comparison.csv", "fea_comparison.png"]
     assert (out / "fea_comparison.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "ccx ran" in stdout
+    # The safety factors it prints are the strengths over the table's largest figures
+    # where compared (the tape's strength from the mission, the film's from its table).
+    table = np.genfromtxt(out / "fea_comparison.csv", delimiter=",", names=True)
+    mid = table["compared"] == 1
+    mission = tomllib.loads(Path(CAPPED).read_text())
+    tape = mission["tapes"]["strength"] / table["tape_force_fe"][mid].max()
+    assert f"tape {tape:.2f} FE" in stdout
+    film = re.search(r"film (\S+) FE, (\S+) model \(largest principal stress (\S+) and", stdout)
+    assert film is not None
+    assert float(film.group(3)) == pytest.approx(table["film_principal_fe"][mid].max() / 1e6,
+                                                 rel=2e-3)
 
 
 def test_the_deck_takes_the_film_table_and_tape_stiffness_by_default(monkeypatch, tmp_path,

@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 
 from balloon import fea
+from balloon.fea import float_film_modulus
 from balloon.mission import load_mission
 from balloon.pipeline import cut_mission_gores, size_mission
 from envelope import ConvergenceError
@@ -30,8 +31,12 @@ from tests.helpers import EXAMPLES
 
 CCX = shutil.which("ccx")
 needs_ccx = pytest.mark.skipif(CCX is None, reason="ccx (CalculiX) is not on PATH")
-#: Film modulus and tape stiffness of the checks (the mission has neither yet).
-E_FILM, EA_TAPE = 3.0e8, 2.0e4
+#: The deck's defaults for capped.toml: the film table's modulus at the float air
+#: temperature (242.6 K) and tapes.stiffness.
+E_FILM = float_film_modulus(load_mission(EXAMPLES / "capped.toml"))
+EA_TAPE = load_mission(EXAMPLES / "capped.toml").tapes.stiffness
+#: How much stiffer the stiff runs are.
+STIFFER = 5.0
 #: The coarse deck of the normal tests.
 COARSE = {"across": 2, "along": 16}
 
@@ -68,10 +73,11 @@ def _tension(balloon, s: np.ndarray) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def tapeless_runs():
-    """The tapeless balloon at the film modulus of the checks and ten times stiffer."""
+    """The tapeless balloon at the float modulus and five times stiffer (2.9 GPa; ten
+    times, 5.8 GPa, does not converge on this coarse deck)."""
     m, b, g = _tapeless()
     return b, g, {e: fea.fea_check(b, g, film_modulus=e, ccx=CCX, **COARSE)
-                  for e in (E_FILM, 10.0 * E_FILM)}
+                  for e in (E_FILM, STIFFER * E_FILM)}
 
 
 @needs_ccx
@@ -93,19 +99,62 @@ def test_tapeless_film_stress_where_the_film_is_uniaxial(tapeless_runs):
 @needs_ccx
 def test_a_stiffer_film_moves_the_fe_onto_the_inextensible_model(tapeless_runs):
     # The model's shape is the inextensible limit: near the apex, where the film
-    # stretches most, the elastic FE film turns biaxial; ten times the modulus
+    # stretches most, the elastic FE film turns biaxial; five times the modulus
     # must bring the FE a good deal closer to the model there.
     _, _, runs = tapeless_runs
     soft, stiff = (runs[e].comparison.worst()["rel_film_meridional"]
-                   for e in (E_FILM, 10.0 * E_FILM))
+                   for e in (E_FILM, STIFFER * E_FILM))
     assert stiff < 0.5 * soft
 
 
-@needs_ccx
-def test_capped_tapes_and_film_carry_the_shape_models_force():
+@pytest.fixture(scope="module")
+def capped_runs():
+    """capped.toml's balloon at the deck's defaults and with film and tapes five times stiffer
+    (the same film share phi)."""
     m, b, g = _capped()
-    out = fea.fea_check(b, g, film_modulus=E_FILM, tape_stiffness=EA_TAPE, ccx=CCX, **COARSE)
-    c = out.comparison
+    return m, b, g, {k: fea.fea_check(b, g, film_modulus=k * E_FILM, tape_stiffness=k * EA_TAPE,
+                                      ccx=CCX, **COARSE).comparison for k in (1.0, STIFFER)}
+
+
+@needs_ccx
+def test_the_film_strains_more_than_the_tapes_by_the_lobes_bulge(capped_runs):
+    # Shell kinematics: a film line that moves out by w from the seams, on a meridian of
+    # curvature kappa, stretches w*kappa more than the seams. The FE's own displacements
+    # must show it: this is why its film carries more than the model's share.
+    *_, runs = capped_runs
+    c = runs[1.0]
+    m = c.middle
+    excess = c.film_strain_fe[m] - c.tape_strain_fe[m]
+    kinematic = c.lobe_bulge_fe[m] * c.meridional_curvature[m]
+    assert np.sum(excess > 0.2 * c.tape_strain_fe[m]) >= 0.5 * m.sum()
+    # To a tenth of its peak at every station: the strains are chords of elements 7-11 m
+    # long, the bulge their ends' mean.
+    assert np.all(np.abs(excess - kinematic) < 0.1 * np.max(excess))
+    assert np.all(c.lobe_bulge_fe[m] > 0.0)
+    # Where the lobes bulge most the seams have moved in towards the axis.
+    assert c.seam_radial_fe[m][np.argmax(c.lobe_bulge_fe[m])] < 0.0
+    # The model has the tapes and film strained alike, so it gives the tapes more.
+    assert np.all(c.tape_force_fe[m] < c.tape_force_model[m])
+
+
+@needs_ccx
+def test_stiffer_film_and_tapes_do_not_bring_the_sharing_onto_the_model(capped_runs):
+    # The bulge of a shallow lobe grows as the square root of the film's hoop surplus,
+    # faster than the strains it is compared with: five times the stiffness leaves the
+    # film's excess strain a larger part of the tape's (docs/fea.md#why-the-sharing-differs).
+    *_, runs = capped_runs
+
+    def excess(c):
+        m = c.middle
+        return np.median((c.film_strain_fe[m] - c.tape_strain_fe[m]) / c.tape_strain_fe[m])
+
+    assert excess(runs[STIFFER]) > 2.0 * excess(runs[1.0]) > 0.0
+
+
+@needs_ccx
+def test_capped_tapes_and_film_carry_the_shape_models_force(capped_runs):
+    m, b, g, runs = capped_runs
+    c = runs[1.0]
     assert abs(c.reaction) < 0.02
     below_caps = c.middle & (c.s < b.meridian_length - max(cap.length for cap in m.caps))
     total = _ring_force(b, c, g.count, tapes=True)
@@ -114,7 +163,7 @@ def test_capped_tapes_and_film_carry_the_shape_models_force():
     assert np.all(c.film_meridional_fe[c.middle] > 0.0)
     # The table has one row per station and no NaN.
     rows = c.csv().splitlines()
-    assert rows[0].split(",") == list(fea.COLUMNS) and len(rows) == c.s.size + 1
+    assert rows[0].split(",") == [*fea.COLUMNS, "compared"] and len(rows) == c.s.size + 1
     assert "nan" not in c.csv().lower()
 
 
