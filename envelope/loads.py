@@ -38,7 +38,7 @@ from .atmosphere import ALTITUDE_MAX, G0
 from .errors import InputError
 from .film import FilmTemperature, film_temperatures
 from .profile import readonly
-from .shape import Shape
+from .shape import Shape, row_maxima
 from .sizing import AscentState, SizedBalloon
 from .stress import StationStress, StressModel, Worst, stress_model
 from .validate import check_int, check_real
@@ -404,34 +404,61 @@ def load_table(
     m = check_int("stations", stations, 3)
     if not isinstance(balloon, SizedBalloon):
         raise InputError(f"balloon must be a SizedBalloon, got {type(balloon).__name__}")
-    if altitude is not None:
-        altitude = check_real("altitude", altitude, 0.0, ALTITUDE_MAX, unit="m")
-    fits = (check_real("base_fitting_radius", base_fitting_radius, 0.0, math.inf, unit="m"),
-            check_real("apex_fitting_radius", apex_fitting_radius, 0.0, math.inf, unit="m"))
+    altitude = _checked_altitude(altitude)
+    fits = _checked_fits(base_fitting_radius, apex_fitting_radius)
     shape = balloon.design if shape is None else shape
     _check_shape_of(balloon, shape)
-
-    si = balloon.scales
     t_stations = np.linspace(0.0, 1.0, m)
     # The gore width is that of the design gore (what is cut) at the same arc
     # length, from the design solution itself.
     if model is None:
         model = stress_model(balloon, n, width=width, base_fitting_radius=fits[0],
                              apex_fitting_radius=fits[1])
-    build: dict[str, Any] = {}
     if model is None:
+        return _table(balloon, shape, n, t_stations, altitude)
+    temperature = _film_temperature(model, balloon, altitude, film_temperature)
+    searched = model.worst(shape, t_stations, temperature)
+    return _table(balloon, shape, n, t_stations, altitude, model, temperature, searched)
+
+
+def _checked_altitude(altitude: float | None) -> float | None:
+    return None if altitude is None else check_real("altitude", altitude, 0.0, ALTITUDE_MAX,
+                                                    unit="m")
+
+
+def _checked_fits(base: float, apex: float) -> tuple[float, float]:
+    return (check_real("base_fitting_radius", base, 0.0, math.inf, unit="m"),
+            check_real("apex_fitting_radius", apex, 0.0, math.inf, unit="m"))
+
+
+def _film_temperature(model: StressModel, balloon: SizedBalloon, altitude: float | None,
+                      film_temperature: float | None) -> float | None:
+    """The film's temperature on a shape at ``altitude`` (K; None without a film table),
+    checked against the film table's span."""
+    if not model.has_film:
+        return None
+    temperature = (film_temperatures([altitude], float_altitude=balloon.float_altitude)[0]
+                   if film_temperature is None else
+                   check_real("film_temperature", film_temperature, 0.0, math.inf,
+                              low_open=True, unit="K"))
+    assert model.build.film_table is not None  # has_film says so
+    model.build.film_table.check_span([temperature])
+    return temperature
+
+
+def _table(balloon: SizedBalloon, shape: Shape, n: int, t_stations: np.ndarray,
+           altitude: float | None, model: StressModel | None = None,
+           temperature: float | None = None,
+           searched: tuple[StationStress, dict[str, Worst | None]] | None = None) -> LoadTable:
+    """The LoadTable of a checked shape; ``searched`` is the model's
+    :meth:`~envelope.stress.StressModel.worst` of it at ``t_stations`` (with a build)."""
+    si = balloon.scales
+    build: dict[str, Any] = {}
+    if model is None or searched is None:
         p = shape.sample_normalised(t_stations)
         r_d = p.r if shape is balloon.design else balloon.design.sample(p.s).r
     else:
-        temperature = None
-        if model.has_film:
-            temperature = (film_temperatures([altitude], float_altitude=balloon.float_altitude)[0]
-                           if film_temperature is None else
-                           check_real("film_temperature", film_temperature, 0.0, math.inf,
-                                      low_open=True, unit="K"))
-            assert model.build.film_table is not None  # has_film says so
-            model.build.film_table.check_span([temperature])
-        stress, worst = model.worst(shape, t_stations, temperature)
+        stress, worst = searched
         p = stress.sample
         r_d = p.r_design
         build = _build_fields(model, stress, worst, temperature, balloon.envelope_mass * G0)
@@ -500,8 +527,8 @@ def load_tables(
         that does not span the flight's film temperatures names ``film_table``
         and the range the flight needs.
     """
-    check_int("n_tendons", n_tendons, 3)
-    check_int("stations", stations, 3)
+    n = check_int("n_tendons", n_tendons, 3)
+    m = check_int("stations", stations, 3)
     for i, st in enumerate(states):
         if not isinstance(st, AscentState):
             raise InputError(f"states[{i}] must be an AscentState, got {type(st).__name__}")
@@ -520,11 +547,29 @@ def load_tables(
     model = stress_model(balloon, n_tendons, width=width,
                          base_fitting_radius=base_fitting_radius,
                          apex_fitting_radius=apex_fitting_radius)
-    return tuple(load_table(balloon, st.shape, n_tendons=n_tendons, stations=stations,
-                            altitude=st.altitude, base_fitting_radius=base_fitting_radius,
-                            apex_fitting_radius=apex_fitting_radius, width=width,
-                            film_temperature=temp, model=model)
-                 for st, temp in zip(states, temps, strict=True))
+    if not states:
+        return ()
+    # What load_table checks of each shape, before any is tabulated.
+    _checked_fits(base_fitting_radius, apex_fitting_radius)
+    t_stations = np.linspace(0.0, 1.0, m)
+    shapes = [st.shape for st in states]
+    altitudes: list[float | None] = []
+    shape_temps: list[float | None] = []
+    for st, temp in zip(states, temps, strict=True):
+        altitudes.append(_checked_altitude(st.altitude))
+        _check_shape_of(balloon, st.shape)
+        shape_temps.append(None if model is None else
+                           _film_temperature(model, balloon, altitudes[-1], temp))
+    # All shapes together: the stress search, the largest tension and radius (one
+    # evaluation per step for every shape; the same values as one shape at a time).
+    searched: list[tuple[StationStress, dict[str, Worst | None]] | None] = (
+        [None] * len(shapes) if model is None else
+        list(model.worst_shapes(shapes, t_stations, shape_temps)))
+    row_maxima(shapes, 1)
+    row_maxima(shapes, 2)
+    return tuple(_table(balloon, sh, n, t_stations, h, model, temp, found)
+                 for sh, h, temp, found in zip(shapes, altitudes, shape_temps, searched,
+                                               strict=True))
 
 
 __all__ = ["BUILD_FIELDS", "COLUMN_FIELDS", "LoadTable", "load_table", "load_tables"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any, Self
@@ -249,7 +250,8 @@ class Shape:
         """Largest value of state ``row`` on the solution polynomials, and where.
 
         The candidates are the roots of the polynomials' derivative (and the
-        breaks where it changes sign) and the two poles.
+        breaks where it changes sign) and the two poles. Found once per shape
+        and row (:func:`row_maxima` finds them for several shapes together).
 
         Parameters
         ----------
@@ -261,13 +263,12 @@ class Shape:
         (t, value) : tuple of float
             In ``t = s/l``.
         """
-        one = BPoly(self.polynomials.c[:, :, row], self.polynomials.x)
-        slope = PPoly.from_bernstein_basis(one.derivative())
-        t = np.concatenate(([0.0, 1.0], slope.roots(extrapolate=False)))
-        t = t[np.isfinite(t)]
-        v = evaluate(self.polynomials, self._columns, t)[row]
-        i = int(np.argmax(v))
-        return float(t[i]), float(v[i])
+        return row_maxima((self,), row)[0]
+
+    @cached_property
+    def _row_maxima(self) -> dict[int, tuple[float, float]]:
+        """:meth:`row_maximum` by row, filled as asked (a cache of a pure function)."""
+        return {}
 
     @cached_property
     def _r_max(self) -> tuple[float, float, float]:
@@ -378,6 +379,34 @@ class Shape:
             "tension_apex": self.tension_apex,
             "force_balance_error": self.force_balance_error,
         }
+
+
+def row_maxima(shapes: Sequence[Shape], row: int) -> list[tuple[float, float]]:
+    """:meth:`Shape.row_maximum` of each shape, the shapes on one mesh solved together.
+
+    The derivative's roots of every shape on the same breaks come from one
+    piecewise polynomial with a column per shape (the same arithmetic per
+    column as one shape alone, so the same bits); each result is kept on its
+    shape.
+    """
+    todo: dict[tuple[int, bytes], list[Shape]] = {}
+    for sh in shapes:
+        if row not in sh._row_maxima:
+            x = sh.polynomials.x
+            todo.setdefault((sh.polynomials.c.shape[0], x.tobytes()), []).append(sh)
+    for group in todo.values():
+        x = group[0].polynomials.x
+        c = np.stack([sh.polynomials.c[:, :, row] for sh in group], axis=-1)
+        slope = PPoly.from_bernstein_basis(BPoly(c, x).derivative())
+        # One array of roots per column (an object array: the columns' counts differ).
+        for sh, rts in zip(group, slope.roots(extrapolate=False), strict=True):
+            t = np.concatenate(([0.0, 1.0], rts))
+            t = t[np.isfinite(t)]
+            v = evaluate(BPoly.construct_fast(sh.polynomials.c[:, :, row:row + 1], x),
+                         sh._columns[row:row + 1], t)[0]
+            i = int(np.argmax(v))
+            sh._row_maxima[row] = (float(t[i]), float(v[i]))
+    return [sh._row_maxima[row] for sh in shapes]
 
 
 @dataclass(frozen=True)

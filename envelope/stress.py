@@ -29,6 +29,7 @@ says so in words.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import Any
@@ -48,9 +49,6 @@ from .validate import check_int, check_real
 #: The finished gore widths a pattern may be cut to: the arc ``2*pi*r_d/N`` or the chord
 #: ``2*r_d*sin(pi/N)`` (the gore module's width modes).
 GORE_WIDTHS = ("arc", "chord")
-
-#: Points of one zoom of the worst-value search (odd: the best point is among them).
-_ZOOM = 31
 
 #: Step (in s/l) from a point where r meets a fitting radius into the film's side.
 _STEP_IN = 1e-12
@@ -335,13 +333,53 @@ class StressModel:
 
         ``temperature`` is the film's, K (None without a film table).
         """
-        si = self.scales
         t = np.asarray(t, dtype=float)
+        return self.at_shapes((shape,), (t,), (temperature,))
+
+    def at_shapes(self, shapes: Sequence[Shape], ts: Sequence[np.ndarray],
+                  temperatures: Sequence[float | None]) -> StationStress:
+        """:meth:`at` of several shapes in one evaluation: their points one after the other.
+
+        Each point's figures are those :meth:`at` gives it on its own shape (the
+        same arithmetic, point by point); the shapes' scalars (tau, a, the film's
+        modulus at its temperature) are spread over their points.
+        """
+        ts = [np.asarray(t, dtype=float) for t in ts]
+        table = self.build.film_table
+        moduli = []
+        for temperature in temperatures:
+            if table is not None and temperature is None:
+                # What _modulus(table, None) raised: the film temperature is checked as a number.
+                check_real("film temperature", temperature, 0.0, math.inf, low_open=True,
+                           unit="K")
+            moduli.append(_modulus(table, temperature)
+                          if table is not None and temperature is not None else math.inf)
+        if len(shapes) == 1:
+            t, p = ts[0], self._sample(shapes[0], ts[0])
+            tau, a, modulus = shapes[0].tau, shapes[0].a, moduli[0]
+            return self._stress(t, p, tau, a, modulus)
+        sizes = [t.size for t in ts]
+        parts = [self._sample(sh, t) for sh, t in zip(shapes, ts, strict=True)]
+        p = ShapeSample(*(np.concatenate([getattr(q, k) for q in parts])
+                          for k in ("s", "theta", "Q", "r", "z", "r_design")))
+        spread = lambda xs: np.repeat(np.asarray(xs, dtype=float), sizes)  # noqa: E731
+        return self._stress(np.concatenate(ts), p, spread([sh.tau for sh in shapes]),
+                            spread([sh.a for sh in shapes]), spread(moduli))
+
+    def _sample(self, shape: Shape, t: np.ndarray) -> ShapeSample:
+        """``shape`` at ``t``, its design radius from the design solution itself: an
+        ascent shape's own r_d row is the design interpolated onto its mesh (some 1e-7
+        off between nodes)."""
         p = shape.sample_normalised(t)
-        # The design radius from the design solution itself: an ascent shape's own r_d
-        # row is the design interpolated onto its mesh (some 1e-7 off between nodes).
         if shape is not self.design:
             p = ShapeSample(p.s, p.theta, p.Q, p.r, p.z, self._design_radius(p.s))
+        return p
+
+    def _stress(self, t: np.ndarray, p: ShapeSample, tau: float | np.ndarray,
+                a: float | np.ndarray, modulus: float | np.ndarray) -> StationStress:
+        """The figures at the points ``t`` of the sample ``p``; ``tau``, ``a`` and the
+        film's ``modulus`` (Pa, inf without a film table) a scalar or one per point."""
+        si = self.scales
         r_d = p.r_design
         s_m, r_m, rd_m = si.length(p.s), si.length(p.r), si.length(r_d)
         tension = si.ring_force(p.Q)
@@ -349,11 +387,6 @@ class StressModel:
         c = self.n_gores * gore_width(rd_m, self.n_gores, self.width)
         n_t = self.n_tapes
         table = self.build.film_table
-        if table is not None and temperature is None:
-            # What _modulus(table, None) raised: the film temperature is checked as a number.
-            check_real("film temperature", temperature, 0.0, math.inf, low_open=True, unit="K")
-        modulus = (_modulus(table, temperature) if table is not None and temperature is not None
-                   else math.inf)
         ea = self.build.tape_stiffness
         if self.shares_known:
             phi = film_share(thick, c, modulus, n_t, ea if ea is not None else math.inf)
@@ -371,7 +404,7 @@ class StressModel:
                 # n_tapes > 0 only with tapes, i.e. with a tape linear density (has_tapes).
                 assert self.build.tape_linear_density is not None
                 weight = weight + G0 * n_t * self.build.tape_linear_density
-            q[ok] = normal_load(si.pressure(shape.tau, p.z[ok], shape.a), weight, r_m[ok],
+            q[ok] = normal_load(si.pressure(_on(tau, ok), p.z[ok], _on(a, ok)), weight, r_m[ok],
                                 p.theta[ok])
             sig_m = np.full(t.shape, np.nan)
             sig_m[ok] = film_stress_meridional(tension[ok], phi_film[ok], c[ok], thick[ok])
@@ -379,7 +412,7 @@ class StressModel:
             if n_t:
                 lobe = (1.0 - phi_hoop[ok]) * q[ok]
                 radius[ok] = lobe_radius(r_m[ok], p.theta[ok], c[ok] / self.n_gores, n_t, lobe,
-                                         modulus, thick[ok])
+                                         _on(modulus, ok), thick[ok])
                 sig_h[ok] = film_stress_hoop(q[ok], phi_hoop[ok], radius[ok], thick[ok])
             else:
                 sig_h[ok] = 0.0  # no tapes, no lobes: the film carries all meridionally
@@ -412,7 +445,7 @@ class StressModel:
 
     # -- worst values -----------------------------------------------------------------------------
     @cached_property
-    def _domain_ends(self) -> np.ndarray:
+    def domain_ends(self) -> np.ndarray:
         """``t`` where the design radius equals a fitting radius: where the gores are
         trimmed, the ends of the film figures' domain on every shape."""
         d = self.design
@@ -444,7 +477,7 @@ class StressModel:
         the points where the gores are trimmed at the fittings; each figure's best point is
         then refined on the polynomials by ``rounds`` zooms of 31 points about it
         (each zoom one evaluation for all figures), shrinking its bracket
-        sixteenfold a round.
+        sixteenfold a round (:mod:`envelope.stress_search`).
 
         Returns
         -------
@@ -453,55 +486,21 @@ class StressModel:
             :class:`Worst` (None where the figure is not defined anywhere or
             not computed).
         """
-        stations = np.asarray(stations, dtype=float)
-        breaks = shape.mesh.breaks
-        u = np.linspace(0.0, 1.0, per_interval + 1)[:-1]
-        grid = np.concatenate(((breaks[:-1, None] + np.diff(breaks)[:, None] * u).ravel(),
-                               [1.0], self._domain_ends))
-        grid = np.unique(grid)
-        both = self.at(shape, np.concatenate((stations, grid)), temperature)
-        at_stations = both.take(slice(0, stations.size))
-        search = both.take(slice(stations.size, None))
-        brackets: dict[str, tuple[float, float, float, float]] = {}
-        for name in FIGURES:
-            v = search.figure(name)
-            if v is None or not np.isfinite(v).any():
-                continue
-            i = int(np.nanargmax(v))
-            # The neighbours bracket the peak even where undefined: the zooms
-            # skip the points outside the film's domain.
-            lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
-            brackets[name] = (float(v[i]), float(grid[i]), float(lo), float(hi))
-        for _ in range(rounds):
-            todo = [k for k, b in brackets.items() if b[3] > b[2]]
-            if not todo:
-                break
-            pts = [np.linspace(brackets[k][2], brackets[k][3], _ZOOM + 2)[1:-1] for k in todo]
-            zoom = self.at(shape, np.concatenate(pts), temperature)
-            for j, k in enumerate(todo):
-                zv = zoom.figure(k)
-                assert zv is not None  # k has a bracket: its figure is computed on every shape
-                v = zv[_ZOOM * j:_ZOOM * (j + 1)]
-                best, t_best, lo, hi = brackets[k]
-                ts = np.concatenate(([lo], pts[j], [hi]))
-                vs = np.concatenate(([-np.inf], v, [-np.inf]))
-                m = int(np.nanargmax(np.where(np.isfinite(vs), vs, -np.inf)))
-                if np.isfinite(vs[m]) and vs[m] > best:
-                    best, t_best = float(vs[m]), float(ts[m])
-                w = (hi - lo) / (_ZOOM + 1)
-                brackets[k] = (best, t_best, max(lo, t_best - w), min(hi, t_best + w))
-        out: dict[str, Worst | None] = dict.fromkeys(FIGURES)
-        for name in FIGURES:
-            if name not in brackets:
-                continue
-            best, t_best = brackets[name][:2]
-            v = at_stations.figure(name)
-            assert v is not None  # name has a bracket: its figure is computed
-            if np.isfinite(v).any() and np.nanmax(v) > best:
-                i = int(np.nanargmax(v))  # a station on the peak itself
-                best, t_best = float(v[i]), float(stations[i])
-            out[name] = Worst(best, t_best * self.meridian_length)
-        return at_stations, out
+        return self.worst_shapes((shape,), stations, (temperature,), per_interval, rounds)[0]
+
+    def worst_shapes(self, shapes: Sequence[Shape], stations: np.ndarray,
+                     temperatures: Sequence[float | None], per_interval: int = 8,
+                     rounds: int = 2) -> list[tuple[StationStress, dict[str, Worst | None]]]:
+        """:meth:`worst` of each shape (``temperatures`` its film's, K), searched together:
+        the same values, one evaluation per zoom round for all of them."""
+        from .stress_search import worst_values
+
+        return worst_values(self, shapes, stations, temperatures, per_interval, rounds)
+
+
+def _on(x: Any, ok: np.ndarray) -> Any:
+    """``x[ok]`` for one value per point, ``x`` itself for a scalar."""
+    return x[ok] if isinstance(x, np.ndarray) else x
 
 
 @lru_cache(maxsize=64)
