@@ -334,9 +334,9 @@ def _build_fields(model: StressModel, stress: StationStress, worst: dict[str, Wo
                     "s_at_min_tape_safety_factor": top.s}
     table = b.film_table
     if table is not None and temperature is not None:
-        strength = table.strength(temperature)
+        strength = model.film_strength(temperature)
         out |= {"film_temperature": np.full(stress.s.size, temperature),
-                "film_temperature_K": temperature, "film_modulus": table.modulus(temperature),
+                "film_temperature_K": temperature, "film_modulus": model.film_modulus(temperature),
                 "film_strength": strength}
         m, h = worst["film_stress_meridional"], worst["film_stress_hoop"]
         if m is not None and h is not None:
@@ -466,7 +466,7 @@ def _table(balloon: SizedBalloon, shape: Shape, n: int, t_stations: np.ndarray,
     z[0] = 0.0  # the base is the origin by the boundary condition (not 1e-22)
     per_tendon = si.per_tendon(n)
     q_max, s_max = _max_on_polynomial(shape, p.s, p.Q)
-    z_max = float(shape.sample(np.array([s_max])).z[0])
+    z_max = float(shape.values_at(np.array([s_max]) / shape.length, design_radius=False)[3, 0])
     theta0 = shape.theta0
     load_base = per_tendon * shape.tension_base
     tau, a = float(shape.tau), float(shape.a)

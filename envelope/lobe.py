@@ -118,7 +118,8 @@ def _f(c: np.ndarray, w: np.ndarray, shift: np.ndarray, a: np.ndarray) -> np.nda
 
 
 def lobe_radius(r: np.ndarray, theta: np.ndarray, width: np.ndarray, n_tapes: int,
-                lobe_load: np.ndarray, modulus: float, thickness: np.ndarray) -> np.ndarray:
+                lobe_load: np.ndarray, modulus: float | np.ndarray,
+                thickness: np.ndarray) -> np.ndarray:
     """The lobe's radius of normal curvature across the gore, ``R_n``, m.
 
     Parameters
@@ -134,8 +135,9 @@ def lobe_radius(r: np.ndarray, theta: np.ndarray, width: np.ndarray, n_tapes: in
     lobe_load : ndarray
         Normal load the lobe carries, ``(1 - phi)*q``, Pa; where it is <= 0
         the lobe has no stretch (and no hoop stress, :func:`envelope.stress.film_stress_hoop`).
-    modulus : float
-        Film Young's modulus E_f, Pa (> 0; ``inf`` for an inextensible film).
+    modulus : float or ndarray
+        Film Young's modulus E_f, Pa (> 0; ``inf`` for an inextensible film), one
+        for all stations or one per station.
     thickness : ndarray
         Film thickness t, m (> 0).
 

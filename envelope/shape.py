@@ -328,13 +328,29 @@ class Shape:
         :meth:`sample` by ``t``, for callers that hold the stations as ``t``
         already (one evaluation of all the polynomials at once).
         """
-        v = evaluate(self.polynomials, self._columns, t)
-        # The poles lie on the axis by the boundary conditions; make it exact.
-        v[2, t <= 0.0] = 0.0
-        v[2, t >= 1.0] = 0.0
-        v[4, t <= 0.0] = 0.0
-        v[4, t >= 1.0] = 0.0
+        v = self.values_at(t)
         return ShapeSample(t * self.length, v[0], v[1], v[2], v[3], v[4])
+
+    def values_at(self, t: np.ndarray, design_radius: bool = True) -> np.ndarray:
+        """theta, Q, r, z (and r_d) at ``t = s/l`` in [0, 1] (unchecked), shape (5 or 4, n).
+
+        The rows of :meth:`sample_normalised`; without ``design_radius`` the r_d
+        row is not evaluated (for callers that take it from the design itself).
+        """
+        poly = self.polynomials if design_radius else self._state_polynomials
+        v = evaluate(poly, self._columns[:poly.c.shape[2]], t)
+        # The poles lie on the axis by the boundary conditions; make it exact.
+        pole = (t <= 0.0) | (t >= 1.0)
+        v[2, pole] = 0.0
+        if design_radius:
+            v[4, pole] = 0.0
+        return v
+
+    @cached_property
+    def _state_polynomials(self) -> BPoly:
+        """:attr:`polynomials` without the r_d row (the same coefficients)."""
+        p = self.polynomials
+        return BPoly.construct_fast(np.ascontiguousarray(p.c[:, :, :4]), p.x, True)
 
     def meridian(self, length_scale: float, weight: float, specific_buoyancy: float,
                  stations: int | np.ndarray = 401) -> Meridian:
@@ -384,10 +400,10 @@ class Shape:
 def row_maxima(shapes: Sequence[Shape], row: int) -> list[tuple[float, float]]:
     """:meth:`Shape.row_maximum` of each shape, the shapes on one mesh solved together.
 
-    The derivative's roots of every shape on the same breaks come from one
+    The derivatives of every shape on the same breaks are formed as one
     piecewise polynomial with a column per shape (the same arithmetic per
-    column as one shape alone, so the same bits); each result is kept on its
-    shape.
+    column as one shape alone, so the same bits), their roots found column by
+    column; each result is kept on its shape.
     """
     todo: dict[tuple[int, bytes], list[Shape]] = {}
     for sh in shapes:
@@ -397,13 +413,15 @@ def row_maxima(shapes: Sequence[Shape], row: int) -> list[tuple[float, float]]:
     for group in todo.values():
         x = group[0].polynomials.x
         c = np.stack([sh.polynomials.c[:, :, row] for sh in group], axis=-1)
-        slope = PPoly.from_bernstein_basis(BPoly(c, x).derivative())
-        # One array of roots per column (an object array: the columns' counts differ).
-        for sh, rts in zip(group, slope.roots(extrapolate=False), strict=True):
+        slope = PPoly.from_bernstein_basis(BPoly(c, x).derivative()).c
+        for j, sh in enumerate(group):
+            # The roots column by column: scipy's root search of several columns
+            # carries its duplicate check from one column into the next.
+            rts = PPoly.construct_fast(slope[:, :, j], x).roots(extrapolate=False)
             t = np.concatenate(([0.0, 1.0], rts))
             t = t[np.isfinite(t)]
-            v = evaluate(BPoly.construct_fast(sh.polynomials.c[:, :, row:row + 1], x),
-                         sh._columns[row:row + 1], t)[0]
+            one = BPoly.construct_fast(sh.polynomials.c[:, :, row:row + 1], x, True)
+            v = evaluate(one, sh._columns[row:row + 1], t)[0]
             i = int(np.argmax(v))
             sh._row_maxima[row] = (float(t[i]), float(v[i]))
     return [sh._row_maxima[row] for sh in shapes]

@@ -70,8 +70,8 @@ def gore_width(r_design: np.ndarray, n_gores: int, width: str = "arc") -> np.nda
     return out
 
 
-def film_share(thickness: np.ndarray, ring_width: np.ndarray, modulus: float, n_tapes: int,
-               tape_stiffness: float) -> np.ndarray:
+def film_share(thickness: np.ndarray, ring_width: np.ndarray, modulus: float | np.ndarray,
+               n_tapes: int, tape_stiffness: float) -> np.ndarray:
     """The film's share of the meridional force, ``phi = E_f*t*c/(N*EA_t + E_f*t*c)``.
 
     Parameters
@@ -80,8 +80,8 @@ def film_share(thickness: np.ndarray, ring_width: np.ndarray, modulus: float, n_
         Film thickness t, m.
     ring_width : ndarray
         Film width around the ring ``c = N*w``, m.
-    modulus : float
-        Film modulus E_f at its temperature, Pa.
+    modulus : float or ndarray
+        Film modulus E_f at its temperature, Pa (one per point, or one for all).
     n_tapes : int
         N (0: no tapes, phi = 1).
     tape_stiffness : float
@@ -355,25 +355,36 @@ class StressModel:
             moduli.append(_modulus(table, temperature)
                           if table is not None and temperature is not None else math.inf)
         if len(shapes) == 1:
-            t, p = ts[0], self._sample(shapes[0], ts[0])
-            tau, a, modulus = shapes[0].tau, shapes[0].a, moduli[0]
-            return self._stress(t, p, tau, a, modulus)
+            return self._stress(ts[0], self._sample(shapes, ts), shapes[0].tau, shapes[0].a,
+                                moduli[0])
         sizes = [t.size for t in ts]
-        parts = [self._sample(sh, t) for sh, t in zip(shapes, ts, strict=True)]
-        p = ShapeSample(*(np.concatenate([getattr(q, k) for q in parts])
-                          for k in ("s", "theta", "Q", "r", "z", "r_design")))
-        spread = lambda xs: np.repeat(np.asarray(xs, dtype=float), sizes)  # noqa: E731
-        return self._stress(np.concatenate(ts), p, spread([sh.tau for sh in shapes]),
-                            spread([sh.a for sh in shapes]), spread(moduli))
 
-    def _sample(self, shape: Shape, t: np.ndarray) -> ShapeSample:
-        """``shape`` at ``t``, its design radius from the design solution itself: an
-        ascent shape's own r_d row is the design interpolated onto its mesh (some 1e-7
-        off between nodes)."""
-        p = shape.sample_normalised(t)
-        if shape is not self.design:
-            p = ShapeSample(p.s, p.theta, p.Q, p.r, p.z, self._design_radius(p.s))
-        return p
+        def spread(xs: list[float]) -> np.ndarray:
+            out: np.ndarray = np.repeat(np.asarray(xs, dtype=float), sizes)
+            return out
+
+        return self._stress(np.concatenate(ts), self._sample(shapes, ts),
+                            spread([sh.tau for sh in shapes]), spread([sh.a for sh in shapes]),
+                            spread(moduli))
+
+    def _sample(self, shapes: Sequence[Shape], ts: Sequence[np.ndarray]) -> ShapeSample:
+        """The shapes at their points ``ts``, one after the other (nondimensional).
+
+        The design radius comes from the design solution itself (one evaluation
+        for all the shapes): an ascent shape's own r_d row is the design
+        interpolated onto its mesh (some 1e-7 off between nodes).
+        """
+        own = [sh is self.design for sh in shapes]
+        rows = [sh.values_at(t, design_radius=d) for sh, t, d in zip(shapes, ts, own, strict=True)]
+        s = np.concatenate([t * sh.length for sh, t in zip(shapes, ts, strict=True)])
+        on_design = np.repeat(own, [t.size for t in ts])
+        r_d = np.empty(s.shape)
+        r_d[on_design] = np.concatenate([v[4] for v, d in zip(rows, own, strict=True) if d]
+                                        or [np.empty(0)])
+        if not on_design.all():
+            r_d[~on_design] = self._design_radius(s[~on_design])
+        theta, q, r, z = (np.concatenate([v[k] for v in rows]) for k in range(4))
+        return ShapeSample(s, theta, q, r, z, r_d)
 
     def _stress(self, t: np.ndarray, p: ShapeSample, tau: float | np.ndarray,
                 a: float | np.ndarray, modulus: float | np.ndarray) -> StationStress:
@@ -439,9 +450,19 @@ class StressModel:
             out["film_stress_meridional"] = stress.film_stress_meridional
             out["film_stress_hoop"] = stress.film_stress_hoop
             out["film_safety_factor"] = film_safety_factor(
-                b.film_table.strength(temperature), stress.film_stress_meridional,
+                _strength(b.film_table, temperature), stress.film_stress_meridional,
                 stress.film_stress_hoop)
         return out
+
+    def film_modulus(self, temperature: float) -> float:
+        """The film table's modulus at ``temperature`` (K), Pa (with a film table)."""
+        assert self.build.film_table is not None  # asked with a film table only
+        return _modulus(self.build.film_table, temperature)
+
+    def film_strength(self, temperature: float) -> float:
+        """The film table's strength at ``temperature`` (K), Pa (with a film table)."""
+        assert self.build.film_table is not None  # asked with a film table only
+        return _strength(self.build.film_table, temperature)
 
     # -- worst values -----------------------------------------------------------------------------
     @cached_property
@@ -507,6 +528,13 @@ def _on(x: Any, ok: np.ndarray) -> Any:
 def _modulus(table: FilmTable, temperature: float) -> float:
     """The film's modulus at ``temperature`` (K), once per shape rather than per evaluation."""
     return table.modulus(temperature)
+
+
+@lru_cache(maxsize=64)
+def _strength(table: FilmTable, temperature: float) -> float:
+    """The film's strength at ``temperature`` (K), once per shape (the table and the
+    stations' safety factors ask for it)."""
+    return table.strength(temperature)
 
 
 def stress_model(balloon: Any, n_gores: int, *, width: str = "arc",

@@ -52,7 +52,7 @@ def _linspace_rows(lo: np.ndarray, hi: np.ndarray, num: int) -> np.ndarray:
     delta = hi - lo
     step = delta / div
     k = np.arange(num, dtype=float)
-    y = k[None, :] * step[:, None]
+    y: np.ndarray = k[None, :] * step[:, None]
     zero = step == 0
     if zero.any():
         y[zero] = (k / div)[None, :] * delta[zero][:, None]

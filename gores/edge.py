@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, PPoly
 from scipy.optimize import brentq
 
 #: Shortest segment a drawing may hold, m (0.1 mm): cutter and plotter drivers
@@ -95,9 +95,37 @@ def trim(spline: CubicSpline, s: np.ndarray, radius: float, end: str) -> float:
     # root search cannot resolve a crossing that close to r = 0 and would find the far end.
     if spline(edge) >= radius - 1e-12 * float(np.max(spline(s))):
         return float(edge)
-    roots = spline.solve(radius, extrapolate=False)
-    roots = roots[np.isfinite(roots)]
+    roots = _crossings(spline, radius, end)
     return float(roots.min() if end == "base" else roots.max())
+
+
+def _crossings(spline: CubicSpline, radius: float, end: str) -> np.ndarray:
+    """The finite roots of ``spline == radius`` that decide a trim: those of the run of
+    intervals from ``end`` to just past the first knot at or above ``radius`` (all the
+    intervals when that run has none).
+
+    scipy's root search goes interval by interval from the base, so the roots of the
+    first k intervals are the first roots of the whole search, and the roots of the
+    last intervals its last roots (but for the sign change at the run's first break
+    and repeated roots, both at values the run finds or ends at): the crossing
+    nearest the end is the same, found on a few intervals instead of thousands.
+    """
+    x, c = spline.x, spline.c
+    high = np.flatnonzero(c[-1] >= radius)  # intervals whose left end reaches the radius
+    if high.size:
+        if end == "base":
+            k = min(int(high[0]) + 2, c.shape[1])
+            part = PPoly.construct_fast(c[:, :k], x[:k + 1], False)
+        else:
+            k = max(int(high[-1]) - 2, 0)
+            part = PPoly.construct_fast(c[:, k:], x[k:], False)
+        found: np.ndarray = part.solve(radius, extrapolate=False)
+        found = found[np.isfinite(found)]
+        if found.size:
+            return found
+    roots = spline.solve(radius, extrapolate=False)
+    out: np.ndarray = roots[np.isfinite(roots)]
+    return out
 
 
 def fine_grid(points: list[np.ndarray], lo: float, hi: float) -> np.ndarray:
