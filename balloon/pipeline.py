@@ -2,14 +2,15 @@
 
 :func:`design_mission` is what ``balloon design`` (:func:`balloon.job.run_job`)
 writes its files from and all a ``balloon sweep`` row needs, so a sweep row
-equals the summary of a single job by construction. The checks that bound a
+equals the summary of a single job by construction (a row's worst figures are
+found by the load tables' own code, without the tables). The checks that bound a
 job (launch altitude, steps x gores) run here, before the ascent is solved.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -25,6 +26,7 @@ from envelope.limits import check_launch_altitude
 from envelope.loads import LoadTable, load_tables
 from envelope.planning import FreeLift, PerformanceChart, free_lift, performance_chart
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
+from envelope.worst import WorstFigures, worst_figures
 from gores import GorePattern, cut_gores
 from gores.caps import cut_cap_pieces
 from gores.marks import cut_tape
@@ -228,7 +230,8 @@ def fitting_radii(mission: Mission) -> FittingRadii:
 class MissionDesign:
     """The sized balloon of a mission with its ascent, gores and loads: ``summary.json``.
 
-    What :func:`run_job` writes its files from, and all a sweep row needs.
+    What :func:`run_job` writes its files from, and all a sweep row needs
+    (``tables`` is empty for a sweep row: :func:`design_mission` with ``pattern=False``).
     """
 
     balloon: SizedBalloon = field(repr=False)
@@ -249,7 +252,10 @@ def design_mission(mission: Mission, progress: Callable[[int], None] | None = No
     With ``pattern=False`` (a sweep row) the gores are not cut: ``gores`` is
     their :class:`~gores.pattern.GoreSpan` (count and length, as the pattern's),
     no cap pieces are cut, and the summary leaves out the keys of the pattern's
-    outline, film and cut lists.
+    outline, film and cut lists; nor are the load tables made (``tables`` is
+    empty): the summary's worst figures are found without them
+    (:func:`envelope.worst.worst_figures`, the same values), and it leaves out
+    ``max_cross_section_m2``, which needs each shape's largest radius.
     """
     if not isinstance(mission, Mission):
         raise InputError(f"mission = {show(mission)} is not a Mission; allowed: the result of "
@@ -274,16 +280,21 @@ def design_mission(mission: Mission, progress: Callable[[int], None] | None = No
     states = ascent_states(balloon, mission.ascent_altitudes(), progress,
                            full_altitude=lift.full_altitude)
     try:
-        tables = load_tables(balloon, states, n_tendons=gores.count, stations=LOAD_STATIONS,
-                             width=mission.gores.width, film_temperature=film_temperature,
-                             **fitting_radii(mission))
+        # A sweep row reads only the worst figures of the tables: they are found as the
+        # tables find them, without the rest of the tables.
+        tabulate = load_tables if pattern else worst_figures
+        found = tabulate(balloon, states, n_tendons=gores.count, stations=LOAD_STATIONS,
+                         width=mission.gores.width, film_temperature=film_temperature,
+                         **fitting_radii(mission))
     except InputError as exc:
         # A flight colder or warmer than the film table: name the mission key.
         if exc.key == "film_table":
             raise InputError(f"envelope.{exc}", key="envelope.film_table") from None
         raise
     caps = cut_mission_caps(mission, balloon, gores) if isinstance(gores, GorePattern) else ()
-    summary = job_summary(mission, balloon, states, tables, gores, lift, caps)
+    summary = job_summary(mission, balloon, states, found, gores, lift, caps,
+                          cross_section=pattern)
+    tables = tuple(t for t in found if isinstance(t, LoadTable))
     return MissionDesign(balloon, lift, states, gores, tables,
                          MappingProxyType(summary), caps)
 
@@ -322,10 +333,14 @@ def _pattern_keys(gores: GorePattern) -> dict[str, Any]:
 
 
 def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentState, ...],
-                tables: tuple[LoadTable, ...], gores: GorePattern | GoreSpan,
-                lift: FreeLift | None = None,
-                caps: tuple[GorePattern, ...] = ()) -> dict[str, Any]:
-    """The ``summary.json`` object (docs/outputs.md#summary-json keys first, SI units)."""
+                tables: Sequence[LoadTable | WorstFigures], gores: GorePattern | GoreSpan,
+                lift: FreeLift | None = None, caps: tuple[GorePattern, ...] = (), *,
+                cross_section: bool = True) -> dict[str, Any]:
+    """The ``summary.json`` object (docs/outputs.md#summary-json keys first, SI units).
+
+    ``tables`` are the load tables or their worst figures (all a sweep row reads);
+    without ``cross_section`` the summary leaves out ``max_cross_section_m2``.
+    """
     d = balloon.design
     n = gores.count
     float_state = states[-1]
@@ -362,7 +377,8 @@ def job_summary(mission: Mission, balloon: SizedBalloon, states: tuple[AscentSta
         "max_tendon_load_N": worst.tendon_load_max,
         "max_tendon_load_s_m": worst.s_at_max,
         "max_tendon_load_altitude_m": worst.altitude,
-        "max_cross_section_m2": max(s.cross_section for s in states),
+        **({"max_cross_section_m2": max(s.cross_section for s in states)}
+           if cross_section else {}),
         "launch_altitude_m": states[0].altitude,
         "launch_tau": states[0].tau,
         "launch_volume_m3": states[0].volume,

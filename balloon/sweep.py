@@ -3,12 +3,13 @@
 Each case is the mission file with ``payload.mass``, ``float.altitude`` and
 ``envelope.areal_density`` replaced, sized by :func:`balloon.pipeline.design_mission`
 (the same sizing, ascent, gore count and length, and loads as ``balloon design``,
-without the gores' outline, figures, meshes, USD, drawings and files), so a row
-holds exactly the figures of that case's ``summary.json``. Cases run in parallel on worker processes
-(:class:`concurrent.futures.ProcessPoolExecutor`); a case that cannot be sized
-keeps its row with a one-line ``error`` and the others go on. Rows are in case
-order whatever the number of processes, so the outputs are byte-identical
-for the same inputs.
+without the gores' outline, the load tables' columns (only their worst figures,
+:func:`envelope.worst.worst_figures`), figures, meshes, USD, drawings and files),
+so a row holds exactly the figures of that case's ``summary.json``. Cases run in
+parallel on worker processes (:class:`concurrent.futures.ProcessPoolExecutor`); a
+case that cannot be sized keeps its row with a one-line ``error`` and the others
+go on. Rows are in case order whatever the number of processes, so the outputs
+are byte-identical for the same inputs.
 
 ``sweep.csv``: one row per case, floats in Python's shortest round-trip form
 (as in ``summary.json``), empty cells where a case failed or a figure is not

@@ -7,7 +7,8 @@ machine was while it was measured:
   (:func:`balloon.sweep.run_case`, the built-in mission with 90 gores and 24
   ascent altitudes) against its own design and ascent solves
   (:func:`balloon.pipeline.size_mission` and :func:`envelope.sizing.ascent_states`),
-  in this process, warm, alternated, medians;
+  in this process, warm, alternated, medians (of wall times; the CPU times'
+  ratio, which a busy machine disturbs less, is printed under the table);
 - **design / bare import**: ``python -m balloon.cli design --out DIR`` on the
   built-in mission against a subprocess that only imports the job's libraries
   (:data:`LIBRARIES`), alternated, medians of wall times;
@@ -26,7 +27,7 @@ and ``pool`` is the control speed-up of two processes over one.
 
 Usage::
 
-    python -m benchmarks.speed [--repeat 5] [--quick] [--out FILE.md]
+    python -m benchmarks.speed [--repeat 5] [--quick] [--only ROW ...] [--out FILE.md]
 """
 
 from __future__ import annotations
@@ -99,20 +100,24 @@ def sweep_case(repeat: int, spin_n: int) -> dict[str, Any]:
 
     run_case(mission, case)  # warm: imports and the CasADi build
     solves()
-    t_case, t_solve, spins = [], [], []
+    t_case, t_solve, c_case, c_solve, spins = [], [], [], [], []
     for _ in range(repeat):
         spins.append(_spin_s(spin_n))
-        t = time.perf_counter()
+        c, t = time.process_time(), time.perf_counter()
         row = run_case(mission, case)
         t_case.append(time.perf_counter() - t)
-        t = time.perf_counter()
+        c_case.append(time.process_time() - c)
+        c, t = time.process_time(), time.perf_counter()
         solves()
         t_solve.append(time.perf_counter() - t)
+        c_solve.append(time.process_time() - c)
     assert not row["error"], row["error"]
     case_s, solve_s = statistics.median(t_case), statistics.median(t_solve)
+    cpu_case, cpu_solve = statistics.median(c_case), statistics.median(c_solve)
     return {"ours_s": case_s, "base_s": solve_s, "ratio": case_s / solve_s,
             "spin_s": statistics.median(spins), "steps": mission.ascent.steps,
-            "gores": mission.gores.count}
+            "gores": mission.gores.count, "case_times": t_case, "solve_times": t_solve,
+            "case_cpu_s": cpu_case, "solve_cpu_s": cpu_solve, "cpu_ratio": cpu_case / cpu_solve}
 
 
 def design_vs_import(repeat: int, spin_n: int, no_html: bool) -> dict[str, Any]:
@@ -182,18 +187,25 @@ def sweep_jobs(repeat: int, spin_n: int, quick: bool) -> dict[str, Any]:
             "jobs1_times": t1, "jobs2_times": t2}
 
 
-def run(repeat: int = 5, quick: bool = False) -> dict[str, Any]:
-    """All four ratios in one run."""
+#: The rows of the report, in order (``--only`` picks some).
+ROWS = ("sweep_case", "design", "design_no_html", "figure_worker", "sweep_jobs")
+
+
+def run(repeat: int = 5, quick: bool = False,
+        only: tuple[str, ...] | None = None) -> dict[str, Any]:
+    """The ratios in one run: all of them, or those named in ``only`` (of :data:`ROWS`)."""
     spin_n = 1_000_000 if quick else 10_000_000
     started = time.perf_counter()
     env = environment()
-    out = {
-        "sweep_case": sweep_case(repeat, spin_n),
-        "design": design_vs_import(repeat, spin_n, no_html=False),
-        "design_no_html": design_vs_import(repeat, spin_n, no_html=True),
-        "figure_worker": figure_worker(repeat, spin_n),
-        "sweep_jobs": sweep_jobs(max(1, min(repeat, 3)), spin_n, quick),
+    todo = ROWS if not only else only
+    measure = {
+        "sweep_case": lambda: sweep_case(repeat, spin_n),
+        "design": lambda: design_vs_import(repeat, spin_n, no_html=False),
+        "design_no_html": lambda: design_vs_import(repeat, spin_n, no_html=True),
+        "figure_worker": lambda: figure_worker(repeat, spin_n),
+        "sweep_jobs": lambda: sweep_jobs(max(1, min(repeat, 3)), spin_n, quick),
     }
+    out: dict[str, Any] = {name: measure[name]() for name in ROWS if name in todo}
     out.update(environment=env, load_after=load_average(), spin_n=spin_n,
                seconds=time.perf_counter() - started)
     return out
@@ -206,24 +218,56 @@ def _met(name: str, ratio: float) -> str:
 
 
 def report(r: dict[str, Any]) -> str:
-    sc, d, dn, sj = r["sweep_case"], r["design"], r["design_no_html"], r["sweep_jobs"]
-    fw = r["figure_worker"]
-    rows = [
-        [f"one sweep case ({sc['steps']} altitudes, {sc['gores']} gores) / its design and "
-         "ascent solves", sc["ours_s"], sc["base_s"], sc["ratio"], _met("sweep_case", sc["ratio"]),
-         sc["spin_s"], ""],
-        ["balloon design (built-in) / bare import of its libraries", d["ours_s"], d["base_s"],
-         d["ratio"], _met("design", d["ratio"]), d["spin_s"], ""],
-        ["balloon design --no-html / bare import", dn["ours_s"], dn["base_s"], dn["ratio"],
-         _met("design_no_html", dn["ratio"]), dn["spin_s"], ""],
-        ["job in-process (warm): figures drawn here / in the worker (speed-up)", fw["ours_s"],
-         fw["base_s"], fw["ratio"], "", fw["spin_s"], ""],
-        [f"sweep {sj['cases']} cases: --jobs 1 / --jobs 2 (speed-up)", sj["ours_s"],
-         sj["base_s"], sj["ratio"], _met("sweep_jobs", sj["ratio"]), sj["spin_s"],
-         f"{sj['control']:.2f}"],
-    ]
-    load = " ".join(f"{x:.2f}" for x in r["load_after"]) if r["load_after"] else "n/a"
+    """The Markdown report of :func:`run`'s figures (the rows it measured)."""
+    rows = []
+    notes = []
     times = lambda xs: ", ".join(f"{x:.2f}" for x in xs)  # noqa: E731
+    if "sweep_case" in r:
+        sc = r["sweep_case"]
+        rows.append([f"one sweep case ({sc['steps']} altitudes, {sc['gores']} gores) / its "
+                     "design and ascent solves", sc["ours_s"], sc["base_s"], sc["ratio"],
+                     _met("sweep_case", sc["ratio"]), sc["spin_s"], ""])
+        if "case_times" in sc:
+            ms = lambda xs: ", ".join(f"{1e3 * x:.0f}" for x in xs)  # noqa: E731
+            notes.append(f"sweep case times: {ms(sc['case_times'])} ms; its solves: "
+                         f"{ms(sc['solve_times'])} ms. CPU (this process, medians): case "
+                         f"{1e3 * sc['case_cpu_s']:.1f} ms, solves {1e3 * sc['solve_cpu_s']:.1f} "
+                         f"ms, ratio {sc['cpu_ratio']:.2f}.")
+    if "design" in r:
+        d = r["design"]
+        rows.append(["balloon design (built-in) / bare import of its libraries", d["ours_s"],
+                     d["base_s"], d["ratio"], _met("design", d["ratio"]), d["spin_s"], ""])
+    if "design_no_html" in r:
+        dn = r["design_no_html"]
+        rows.append(["balloon design --no-html / bare import", dn["ours_s"], dn["base_s"],
+                     dn["ratio"], _met("design_no_html", dn["ratio"]), dn["spin_s"], ""])
+    if "figure_worker" in r:
+        fw = r["figure_worker"]
+        rows.append(["job in-process (warm): figures drawn here / in the worker (speed-up)",
+                     fw["ours_s"], fw["base_s"], fw["ratio"], "", fw["spin_s"], ""])
+    if "sweep_jobs" in r:
+        sj = r["sweep_jobs"]
+        rows.append([f"sweep {sj['cases']} cases: --jobs 1 / --jobs 2 (speed-up)", sj["ours_s"],
+                     sj["base_s"], sj["ratio"], _met("sweep_jobs", sj["ratio"]), sj["spin_s"],
+                     f"{sj['control']:.2f}"])
+    if "design" in r and "design_no_html" in r:
+        d, dn = r["design"], r["design_no_html"]
+        notes.append(
+            f"CPU seconds (user + sys, medians): design {d['job_cpu_s']:.2f}, its imports "
+            f"{d['import_cpu_s']:.2f} (ratio {d['job_cpu_s'] / d['import_cpu_s']:.2f}); "
+            f"--no-html {dn['job_cpu_s']:.2f}, imports {dn['import_cpu_s']:.2f} (ratio "
+            f"{dn['job_cpu_s'] / dn['import_cpu_s']:.2f}); the design's CPU includes its "
+            "figure worker's.")
+        notes.append(f"design times: {times(d['job_times'])} s; imports: "
+                     f"{times(d['import_times'])} s. --no-html: {times(dn['job_times'])} s; "
+                     f"imports: {times(dn['import_times'])} s.")
+    if "sweep_jobs" in r:
+        sj = r["sweep_jobs"]
+        notes.append(f"sweep jobs 1: {times(sj['jobs1_times'])} s; jobs 2: "
+                     f"{times(sj['jobs2_times'])} s; pool controls: {times(sj['controls'])}.")
+    if "design" in r or "design_no_html" in r:
+        notes.append(f"Bare import: `import {', '.join(LIBRARIES)}`.")
+    load = " ".join(f"{x:.2f}" for x in r["load_after"]) if r["load_after"] else "n/a"
     return "\n".join([
         "## What users run: ratios in one run",
         "",
@@ -234,16 +278,7 @@ def report(r: dict[str, Any]) -> str:
                         f"control: spin 10^{len(str(r['spin_n'])) - 1} (s)",
                         "control: pool of 2"], rows),
         "",
-        f"CPU seconds (user + sys, medians): design {d['job_cpu_s']:.2f}, its imports "
-        f"{d['import_cpu_s']:.2f} (ratio {d['job_cpu_s'] / d['import_cpu_s']:.2f}); --no-html "
-        f"{dn['job_cpu_s']:.2f}, imports {dn['import_cpu_s']:.2f} (ratio "
-        f"{dn['job_cpu_s'] / dn['import_cpu_s']:.2f}); the design's CPU includes its figure "
-        "worker's.",
-        f"design times: {times(d['job_times'])} s; imports: {times(d['import_times'])} s. "
-        f"--no-html: {times(dn['job_times'])} s; imports: {times(dn['import_times'])} s. "
-        f"sweep jobs 1: {times(sj['jobs1_times'])} s; jobs 2: {times(sj['jobs2_times'])} s; "
-        f"pool controls: {times(sj['controls'])}.",
-        f"Bare import: `import {', '.join(LIBRARIES)}`.",
+        *notes,
     ])
 
 
@@ -252,8 +287,11 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--quick", action="store_true", help="small loops, one repeat")
     parser.add_argument("--out", type=Path, help="also write the report to this file")
+    parser.add_argument("--only", nargs="+", choices=ROWS, metavar="ROW",
+                        help=f"measure only these rows, of {', '.join(ROWS)}")
     args = parser.parse_args(argv)
-    result = run(repeat=1 if args.quick else args.repeat, quick=args.quick)
+    result = run(repeat=1 if args.quick else args.repeat, quick=args.quick,
+                 only=tuple(args.only) if args.only else None)
     text = report(result)
     print(text)
     if args.out:

@@ -19,6 +19,7 @@ from .errors import InputError
 from .loads import LoadTable
 from .sizing import SizedBalloon
 from .validate import check_real
+from .worst import WorstFigures
 
 #: The criteria a design is checked against: (name, the LoadTable scalar and its arc length).
 CRITERIA = {"tape_safety_factor": ("min_tape_safety_factor", "s_at_min_tape_safety_factor"),
@@ -50,7 +51,7 @@ class DesignCriteria:
                 object.__setattr__(self, name, check_real(name, v, 1.0, FACTOR_MAX))
 
 
-def _extreme(tables: Sequence[LoadTable], value: str, where: str,
+def _extreme(tables: Sequence[LoadTable | WorstFigures], value: str, where: str,
              smallest: bool) -> tuple[float | None, float | None, float | None]:
     """The smallest (or largest) ``value`` over ``tables``: (value, altitude, s)."""
     have = [t for t in tables if getattr(t, value) is not None
@@ -62,7 +63,7 @@ def _extreme(tables: Sequence[LoadTable], value: str, where: str,
     return float(getattr(t, value)), t.altitude, float(getattr(t, where))
 
 
-def design_figures(balloon: SizedBalloon, tables: Sequence[LoadTable],
+def design_figures(balloon: SizedBalloon, tables: Sequence[LoadTable | WorstFigures],
                    criteria: DesignCriteria | None = None) -> dict[str, Any]:
     """Mass breakdown, worst stress figures over the flight and the design check.
 
@@ -70,8 +71,9 @@ def design_figures(balloon: SizedBalloon, tables: Sequence[LoadTable],
     ----------
     balloon : SizedBalloon
         With a build.
-    tables : sequence of LoadTable
-        One per shape (the float shape and every ascent altitude) of ``balloon``.
+    tables : sequence of LoadTable or WorstFigures
+        One per shape (the float shape and every ascent altitude) of ``balloon``: the
+        load tables or their worst figures (:func:`envelope.worst.worst_figures`).
     criteria : DesignCriteria, optional
         The required factors; none checked by default.
 

@@ -38,7 +38,7 @@ from .atmosphere import ALTITUDE_MAX, G0
 from .errors import InputError
 from .film import FilmTemperature, film_temperatures
 from .profile import readonly
-from .shape import Shape, row_maxima
+from .shape import Shape, ShapeSample, row_maxima
 from .sizing import AscentState, SizedBalloon
 from .stress import StationStress, StressModel, Worst, stress_model
 from .validate import check_int, check_real
@@ -446,6 +446,19 @@ def _film_temperature(model: StressModel, balloon: SizedBalloon, altitude: float
     return temperature
 
 
+def _stations(balloon: SizedBalloon, shape: Shape, t_stations: np.ndarray,
+              model: StressModel | None, temperature: float | None,
+              searched: tuple[StationStress, dict[str, Worst | None]] | None
+              ) -> tuple[ShapeSample, dict[str, Any]]:
+    """The shape at the stations and the LoadTable fields of the envelope as built (empty
+    without a build)."""
+    if model is None or searched is None:
+        return shape.sample_normalised(t_stations), {}
+    stress, worst = searched
+    return stress.sample, _build_fields(model, stress, worst, temperature,
+                                        balloon.envelope_mass * G0)
+
+
 def _table(balloon: SizedBalloon, shape: Shape, n: int, t_stations: np.ndarray,
            altitude: float | None, model: StressModel | None = None,
            temperature: float | None = None,
@@ -453,15 +466,11 @@ def _table(balloon: SizedBalloon, shape: Shape, n: int, t_stations: np.ndarray,
     """The LoadTable of a checked shape; ``searched`` is the model's
     :meth:`~envelope.stress.StressModel.worst` of it at ``t_stations`` (with a build)."""
     si = balloon.scales
-    build: dict[str, Any] = {}
-    if model is None or searched is None:
-        p = shape.sample_normalised(t_stations)
-        r_d = p.r if shape is balloon.design else balloon.design.sample(p.s).r
+    p, build = _stations(balloon, shape, t_stations, model, temperature, searched)
+    if model is not None and searched is not None:
+        r_d = p.r_design  # the design solution's own radius (StressModel.at)
     else:
-        stress, worst = searched
-        p = stress.sample
-        r_d = p.r_design
-        build = _build_fields(model, stress, worst, temperature, balloon.envelope_mass * G0)
+        r_d = p.r if shape is balloon.design else balloon.design.sample(p.s).r
     z = p.z.copy()
     z[0] = 0.0  # the base is the origin by the boundary condition (not 1e-22)
     per_tendon = si.per_tendon(n)
@@ -527,6 +536,31 @@ def load_tables(
         that does not span the flight's film temperatures names ``film_table``
         and the range the flight needs.
     """
+    checked = _searched(balloon, states, n_tendons, stations, base_fitting_radius,
+                        apex_fitting_radius, width, film_temperature)
+    if checked is None:
+        return ()
+    n, t_stations, model, shapes, altitudes, temps, searched = checked
+    # The largest tension and radius of every shape together (the same values as one
+    # shape at a time).
+    row_maxima(shapes, 1)
+    row_maxima(shapes, 2)
+    return tuple(_table(balloon, sh, n, t_stations, h, model, temp, found)
+                 for sh, h, temp, found in zip(shapes, altitudes, temps, searched,
+                                               strict=True))
+
+
+#: What :func:`_searched` gives: n_tendons, the stations (s/l), the stress model, the shapes,
+#: their altitudes and film temperatures, and each shape's stress search (None without a build).
+Searched = tuple[int, np.ndarray, StressModel | None, list[Shape], list[float | None],
+                 list[float | None], list[tuple[StationStress, dict[str, Worst | None]] | None]]
+
+
+def _searched(balloon: SizedBalloon, states: Sequence[AscentState], n_tendons: int,
+              stations: int, base_fitting_radius: float, apex_fitting_radius: float,
+              width: str, film_temperature: FilmTemperature | None) -> Searched | None:
+    """The checks of :func:`load_tables` and the stress search of all the states' shapes
+    (None for no states)."""
     n = check_int("n_tendons", n_tendons, 3)
     m = check_int("stations", stations, 3)
     for i, st in enumerate(states):
@@ -544,11 +578,10 @@ def load_tables(
                                         given=film_temperature))
         table.check_span(flight, "flight's film temperature")
         temps = list(flight)
-    model = stress_model(balloon, n_tendons, width=width,
-                         base_fitting_radius=base_fitting_radius,
+    model = stress_model(balloon, n, width=width, base_fitting_radius=base_fitting_radius,
                          apex_fitting_radius=apex_fitting_radius)
     if not states:
-        return ()
+        return None
     # What load_table checks of each shape, before any is tabulated.
     _checked_fits(base_fitting_radius, apex_fitting_radius)
     t_stations = np.linspace(0.0, 1.0, m)
@@ -560,16 +593,12 @@ def load_tables(
         _check_shape_of(balloon, st.shape)
         shape_temps.append(None if model is None else
                            _film_temperature(model, balloon, altitudes[-1], temp))
-    # All shapes together: the stress search, the largest tension and radius (one
-    # evaluation per step for every shape; the same values as one shape at a time).
+    # All shapes together: one evaluation per step of the search for every shape (the
+    # same values as one shape at a time).
     searched: list[tuple[StationStress, dict[str, Worst | None]] | None] = (
         [None] * len(shapes) if model is None else
         list(model.worst_shapes(shapes, t_stations, shape_temps)))
-    row_maxima(shapes, 1)
-    row_maxima(shapes, 2)
-    return tuple(_table(balloon, sh, n, t_stations, h, model, temp, found)
-                 for sh, h, temp, found in zip(shapes, altitudes, shape_temps, searched,
-                                               strict=True))
+    return n, t_stations, model, shapes, altitudes, shape_temps, searched
 
 
 __all__ = ["BUILD_FIELDS", "COLUMN_FIELDS", "LoadTable", "load_table", "load_tables"]

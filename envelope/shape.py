@@ -337,14 +337,7 @@ class Shape:
         The rows of :meth:`sample_normalised`; without ``design_radius`` the r_d
         row is not evaluated (for callers that take it from the design itself).
         """
-        poly = self.polynomials if design_radius else self._state_polynomials
-        v = evaluate(poly, self._columns[:poly.c.shape[2]], t)
-        # The poles lie on the axis by the boundary conditions; make it exact.
-        pole = (t <= 0.0) | (t >= 1.0)
-        v[2, pole] = 0.0
-        if design_radius:
-            v[4, pole] = 0.0
-        return v
+        return values_at_shapes((self,), t, design_radius)[0]
 
     @cached_property
     def _state_polynomials(self) -> BPoly:
@@ -395,6 +388,41 @@ class Shape:
             "tension_apex": self.tension_apex,
             "force_balance_error": self.force_balance_error,
         }
+
+
+def values_at_shapes(shapes: Sequence[Shape], t: np.ndarray,
+                     design_radius: bool = True) -> list[np.ndarray]:
+    """:meth:`Shape.values_at` of each shape at the same ``t`` (unchecked).
+
+    The shapes on one mesh are evaluated as one piecewise polynomial with their
+    columns side by side: each column's arithmetic is its own, so each shape
+    gets the values it gets alone.
+    """
+    t = np.asarray(t, dtype=float)
+    tc = np.clip(t, 0.0, 1.0)
+    at_apex = tc == 1.0
+    pole = (t <= 0.0) | (t >= 1.0)
+    rows = 5 if design_radius else 4
+    out: list[np.ndarray] = [np.empty(0)] * len(shapes)
+    groups: dict[tuple[tuple[int, ...], bytes], list[int]] = {}
+    for j, sh in enumerate(shapes):
+        groups.setdefault((sh.polynomials.c.shape, sh.polynomials.x.tobytes()), []).append(j)
+    for idx in groups.values():
+        polys = [shapes[j].polynomials if design_radius else shapes[j]._state_polynomials
+                 for j in idx]
+        both = polys[0] if len(idx) == 1 else BPoly.construct_fast(
+            np.concatenate([p.c for p in polys], axis=2), polys[0].x, True)
+        values = both(tc)
+        for m, j in enumerate(idx):
+            v = values[:, rows * m:rows * (m + 1)].T
+            # At t = 1 the stored apex column, so that boundary values are reproduced
+            # to the bit (collocation.evaluate); the poles lie on the axis exactly.
+            v[:, at_apex] = shapes[j]._columns[:rows, -1:]
+            v[2, pole] = 0.0
+            if design_radius:
+                v[4, pole] = 0.0
+            out[j] = v
+    return out
 
 
 def row_maxima(shapes: Sequence[Shape], row: int) -> list[tuple[float, float]]:

@@ -43,7 +43,8 @@ from .errors import InputError
 from .film import FilmTable
 from .lobe import lobe_radius
 from .scales import Scales
-from .shape import Shape, ShapeSample
+from .shape import Shape, ShapeSample, values_at_shapes
+from .stress_search import FIGURES, Worst, worst_values
 from .validate import check_int, check_real
 
 #: The finished gore widths a pattern may be cut to: the arc ``2*pi*r_d/N`` or the chord
@@ -52,9 +53,6 @@ GORE_WIDTHS = ("arc", "chord")
 
 #: Step (in s/l) from a point where r meets a fitting radius into the film's side.
 _STEP_IN = 1e-12
-
-#: The figures searched for their worst (largest) value along a shape.
-FIGURES = ("tape_load", "film_stress_meridional", "film_stress_hoop")
 
 
 # -- one function per figure ----------------------------------------------------------------------
@@ -215,14 +213,6 @@ class StationStress:
 
 
 @dataclass(frozen=True)
-class Worst:
-    """The largest value of one figure along a shape and its arc length (m)."""
-
-    value: float
-    s: float
-
-
-@dataclass(frozen=True)
 class StressModel:
     """The stress model of a sized balloon as built, for any of its shapes.
 
@@ -374,17 +364,35 @@ class StressModel:
         for all the shapes): an ascent shape's own r_d row is the design
         interpolated onto its mesh (some 1e-7 off between nodes).
         """
+        n = len(shapes)
         own = [sh is self.design for sh in shapes]
-        rows = [sh.values_at(t, design_radius=d) for sh, t, d in zip(shapes, ts, own, strict=True)]
+        rows: list[np.ndarray] = [np.empty(0)] * n
+        r_d: list[np.ndarray] = [np.empty(0)] * n
+        # Shapes at the same points (one array) are evaluated together; the design radius
+        # of every shape in one evaluation, once for each distinct arc length array.
+        same: dict[tuple[int, bool], list[int]] = {}
+        for j, t in enumerate(ts):
+            same.setdefault((id(t), own[j]), []).append(j)
+        arcs: dict[tuple[int, float], np.ndarray] = {}
+        for (_, mine), idx in same.items():
+            t = ts[idx[0]]
+            for j, v in zip(idx, values_at_shapes([shapes[j] for j in idx], t, mine),
+                            strict=True):
+                rows[j] = v
+                if mine:
+                    r_d[j] = v[4]
+                else:
+                    arcs.setdefault((id(t), shapes[j].length), t * shapes[j].length)
+        if arcs:
+            found = np.split(self._design_radius(np.concatenate(list(arcs.values()))),
+                             np.cumsum([a.size for a in arcs.values()])[:-1])
+            radius = dict(zip(arcs, found, strict=True))
+            for j, (sh, t) in enumerate(zip(shapes, ts, strict=True)):
+                if not own[j]:
+                    r_d[j] = radius[id(t), sh.length]
         s = np.concatenate([t * sh.length for sh, t in zip(shapes, ts, strict=True)])
-        on_design = np.repeat(own, [t.size for t in ts])
-        r_d = np.empty(s.shape)
-        r_d[on_design] = np.concatenate([v[4] for v, d in zip(rows, own, strict=True) if d]
-                                        or [np.empty(0)])
-        if not on_design.all():
-            r_d[~on_design] = self._design_radius(s[~on_design])
         theta, q, r, z = (np.concatenate([v[k] for v in rows]) for k in range(4))
-        return ShapeSample(s, theta, q, r, z, r_d)
+        return ShapeSample(s, theta, q, r, z, np.concatenate(r_d))
 
     def _stress(self, t: np.ndarray, p: ShapeSample, tau: float | np.ndarray,
                 a: float | np.ndarray, modulus: float | np.ndarray) -> StationStress:
@@ -514,8 +522,6 @@ class StressModel:
                      rounds: int = 2) -> list[tuple[StationStress, dict[str, Worst | None]]]:
         """:meth:`worst` of each shape (``temperatures`` its film's, K), searched together:
         the same values, one evaluation per zoom round for all of them."""
-        from .stress_search import worst_values
-
         return worst_values(self, shapes, stations, temperatures, per_interval, rounds)
 
 

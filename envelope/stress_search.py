@@ -19,6 +19,7 @@ so the values are the same to the bit; only the number of numpy calls falls.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -26,10 +27,21 @@ import numpy as np
 from .shape import Shape
 
 if TYPE_CHECKING:
-    from .stress import StationStress, StressModel, Worst
+    from .stress import StationStress, StressModel
 
 #: Points of one zoom of the worst-value search (odd: the best point is among them).
 ZOOM = 31
+
+#: The figures searched for their worst (largest) value along a shape.
+FIGURES = ("tape_load", "film_stress_meridional", "film_stress_hoop")
+
+
+@dataclass(frozen=True)
+class Worst:
+    """The largest value of one figure along a shape and its arc length (m)."""
+
+    value: float
+    s: float
 
 
 def _grid(model: StressModel, shape: Shape, per_interval: int) -> np.ndarray:
@@ -88,23 +100,23 @@ def worst_values(model: StressModel, shapes: Sequence[Shape], stations: np.ndarr
     -------
     list of (StationStress, dict)
         The stations' figures, and per figure of :data:`~envelope.stress.FIGURES`
-        its :class:`~envelope.stress.Worst` (None where the figure is not defined
+        its :class:`Worst` (None where the figure is not defined
         anywhere on the shape or not computed).
     """
-    from .stress import FIGURES, Worst
-
     stations = np.asarray(stations, dtype=float)
     n, ns = len(shapes), stations.size
     if n == 0:
         return []
-    grids: dict[bytes, np.ndarray] = {}
-    mine = []
+    grids: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+    mine, points = [], []
     for sh in shapes:
         key = sh.mesh.breaks.tobytes()
         if key not in grids:
-            grids[key] = _grid(model, sh, per_interval)
-        mine.append(grids[key])
-    both = model.at_shapes(shapes, [np.concatenate((stations, g)) for g in mine], temperatures)
+            g = _grid(model, sh, per_interval)
+            grids[key] = g, np.concatenate((stations, g))
+        mine.append(grids[key][0])
+        points.append(grids[key][1])  # one array for the shapes on one mesh: one evaluation
+    both = model.at_shapes(shapes, points, temperatures)
     sizes = np.array([ns + g.size for g in mine])
     starts = np.concatenate(([0], np.cumsum(sizes)[:-1]))
     at_stations = [both.take(slice(int(o), int(o) + ns)) for o in starts]
@@ -178,4 +190,4 @@ def worst_values(model: StressModel, shapes: Sequence[Shape], stations: np.ndarr
     return list(zip(at_stations, out, strict=True))
 
 
-__all__ = ["ZOOM", "worst_values"]
+__all__ = ["FIGURES", "ZOOM", "Worst", "worst_values"]
