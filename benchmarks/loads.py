@@ -9,10 +9,14 @@ tapes with a stiffness, the film table) at its float, 24 ascent altitudes and
   an untimed first call);
 - the load tables: :func:`envelope.loads.load_tables` on those states, with the
   stress model of docs/stress.md and each figure's worst value found on the
-  polynomials.
+  polynomials (what ``balloon design`` tabulates);
+- the worst figures alone: :func:`envelope.worst.worst_figures`, what a sweep
+  row reads of the tables (the same search, without the tables' other columns).
 
-The ratio tables / solves is the figure (issue 24 asked a whole case to be at
-most 2x its solves; before the stress rewrite the tables alone were 3.7x).
+The ratios to the solves are the figures (issue 24 asked a whole case to be at
+most 2x its solves; before the stress rewrite the tables alone were 3.7x). The
+states are solved afresh for each timed call (untimed), so that nothing cached on
+a shape (its polynomials, its largest radius) is counted only once.
 
 Usage::
 
@@ -22,6 +26,7 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -33,6 +38,7 @@ from envelope.build import EnvelopeBuild
 from envelope.film import FilmTable
 from envelope.loads import load_tables
 from envelope.sizing import ascent_states, size_balloon
+from envelope.worst import worst_figures
 
 from .common import environment_line, markdown_table, time_call
 
@@ -50,19 +56,34 @@ def _solve():
     return b, ascent_states(b, ALTITUDES)
 
 
+def _fresh(fn: Any, repeat: int) -> float:
+    """Median seconds of ``fn(balloon, states)`` on freshly solved states (solves untimed)."""
+    times = []
+    for _ in range(repeat):
+        b, states = _solve()
+        t = time.perf_counter()
+        fn(b, states)
+        times.append(time.perf_counter() - t)
+    return float(np.median(times))
+
+
 def run(repeat: int = 5) -> dict[str, Any]:
     b, states = _solve()  # untimed: builds the CasADi systems
     load_tables(b, states, **KW)
     solves = time_call(_solve, repeat)
-    tables = time_call(lambda: load_tables(b, states, **KW), repeat)
-    return {"solves_s": solves.median, "tables_s": tables.median,
-            "ratio": tables.median / solves.median, "shapes": len(states)}
+    tables = _fresh(lambda b, st: load_tables(b, st, **KW), repeat)
+    worst = _fresh(lambda b, st: worst_figures(b, st, **KW), repeat)
+    return {"solves_s": solves.median, "tables_s": tables, "worst_s": worst,
+            "ratio": tables / solves.median, "worst_ratio": worst / solves.median,
+            "shapes": len(states)}
 
 
 def report(r: dict[str, Any]) -> str:
     rows = [["solves (size + 24 ascent shapes)", f"{1e3 * r['solves_s']:.1f}", "1.00"],
             ["load tables (stress, worst values)", f"{1e3 * r['tables_s']:.1f}",
-             f"{r['ratio']:.2f}"]]
+             f"{r['ratio']:.2f}"],
+            ["worst figures alone (a sweep row)", f"{1e3 * r['worst_s']:.1f}",
+             f"{r['worst_ratio']:.2f}"]]
     return "\n".join([
         "# Load tables against the solves of one sweep case", "",
         environment_line(), "",
