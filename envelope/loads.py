@@ -319,12 +319,15 @@ _SAME_MAXIMUM = 1e-12
 
 
 def _build_fields(model: StressModel, stress: StationStress, worst: dict[str, Worst | None],
-                  temperature: float | None, envelope_weight: float) -> dict[str, Any]:
-    """The LoadTable fields of the envelope as built, from the stations' stress and the worst."""
+                  temperature: float | None, envelope_weight: float,
+                  columns: bool = True) -> dict[str, Any]:
+    """The LoadTable fields of the envelope as built, from the stations' stress and the worst
+    (without ``columns``, its scalars only)."""
     b = model.build
     out: dict[str, Any] = {"film_thickness": stress.thickness, "envelope_weight": envelope_weight,
                            "stress_assumptions": model.assumptions}
-    out |= model.fields(stress, temperature)
+    if columns:
+        out |= model.fields(stress, temperature)
     top = worst["tape_load"]
     if stress.tape_load is not None and top is not None:
         out |= {"max_tape_load": top.value, "s_at_max_tape_load": top.s}
@@ -335,8 +338,9 @@ def _build_fields(model: StressModel, stress: StationStress, worst: dict[str, Wo
     table = b.film_table
     if table is not None and temperature is not None:
         strength = model.film_strength(temperature)
-        out |= {"film_temperature": np.full(stress.s.size, temperature),
-                "film_temperature_K": temperature, "film_modulus": model.film_modulus(temperature),
+        if columns:
+            out["film_temperature"] = np.full(stress.s.size, temperature)
+        out |= {"film_temperature_K": temperature, "film_modulus": model.film_modulus(temperature),
                 "film_strength": strength}
         m, h = worst["film_stress_meridional"], worst["film_stress_hoop"]
         if m is not None and h is not None:
@@ -448,15 +452,15 @@ def _film_temperature(model: StressModel, balloon: SizedBalloon, altitude: float
 
 def _stations(balloon: SizedBalloon, shape: Shape, t_stations: np.ndarray,
               model: StressModel | None, temperature: float | None,
-              searched: tuple[StationStress, dict[str, Worst | None]] | None
-              ) -> tuple[ShapeSample, dict[str, Any]]:
+              searched: tuple[StationStress, dict[str, Worst | None]] | None,
+              columns: bool = True) -> tuple[ShapeSample, dict[str, Any]]:
     """The shape at the stations and the LoadTable fields of the envelope as built (empty
-    without a build)."""
+    without a build; without ``columns`` its scalars only)."""
     if model is None or searched is None:
         return shape.sample_normalised(t_stations), {}
     stress, worst = searched
     return stress.sample, _build_fields(model, stress, worst, temperature,
-                                        balloon.envelope_mass * G0)
+                                        balloon.envelope_mass * G0, columns)
 
 
 def _table(balloon: SizedBalloon, shape: Shape, n: int, t_stations: np.ndarray,

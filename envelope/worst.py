@@ -92,7 +92,7 @@ def worst_figures(
     si = balloon.scales
     out = []
     for shape, h, temp, found in zip(shapes, altitudes, temps, searched, strict=True):
-        p, build = _stations(balloon, shape, t_stations, model, temp, found)
+        p, build = _stations(balloon, shape, t_stations, model, temp, found, columns=False)
         q_max, s_max = _max_on_polynomial(shape, p.s, p.Q)
         out.append(WorstFigures(
             h, si.per_tendon(n) * q_max, si.length(s_max),
