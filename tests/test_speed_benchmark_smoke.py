@@ -29,3 +29,12 @@ def test_sweep_case_ratio_runs():
     assert r["ours_s"] > 0 and r["base_s"] > 0 and r["ratio"] == r["ours_s"] / r["base_s"]
     assert speed._met("sweep_case", 1.9).endswith(": met")
     assert speed._met("sweep_jobs", 1.5).endswith("not met")
+
+
+def test_only_the_rows_asked_for_are_measured_and_reported():
+    r = speed.run(repeat=1, quick=True, only=("sweep_case",))
+    assert "sweep_case" in r and not set(r) & {"design", "design_no_html", "figure_worker",
+                                                "sweep_jobs"}
+    assert r["sweep_case"]["cpu_ratio"] > 0
+    text = speed.report(r)
+    assert "one sweep case" in text and "balloon design" not in text and "CPU (this" in text
