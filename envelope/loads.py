@@ -38,7 +38,7 @@ from .atmosphere import ALTITUDE_MAX, G0
 from .errors import InputError
 from .film import FilmTemperature, film_temperatures
 from .profile import readonly
-from .shape import Shape
+from .shape import Shape, ShapeSample, row_maxima
 from .sizing import AscentState, SizedBalloon
 from .stress import StationStress, StressModel, Worst, stress_model
 from .validate import check_int, check_real
@@ -319,12 +319,15 @@ _SAME_MAXIMUM = 1e-12
 
 
 def _build_fields(model: StressModel, stress: StationStress, worst: dict[str, Worst | None],
-                  temperature: float | None, envelope_weight: float) -> dict[str, Any]:
-    """The LoadTable fields of the envelope as built, from the stations' stress and the worst."""
+                  temperature: float | None, envelope_weight: float,
+                  columns: bool = True) -> dict[str, Any]:
+    """The LoadTable fields of the envelope as built, from the stations' stress and the worst
+    (without ``columns``, its scalars only)."""
     b = model.build
     out: dict[str, Any] = {"film_thickness": stress.thickness, "envelope_weight": envelope_weight,
                            "stress_assumptions": model.assumptions}
-    out |= model.fields(stress, temperature)
+    if columns:
+        out |= model.fields(stress, temperature)
     top = worst["tape_load"]
     if stress.tape_load is not None and top is not None:
         out |= {"max_tape_load": top.value, "s_at_max_tape_load": top.s}
@@ -334,9 +337,10 @@ def _build_fields(model: StressModel, stress: StationStress, worst: dict[str, Wo
                     "s_at_min_tape_safety_factor": top.s}
     table = b.film_table
     if table is not None and temperature is not None:
-        strength = table.strength(temperature)
-        out |= {"film_temperature": np.full(stress.s.size, temperature),
-                "film_temperature_K": temperature, "film_modulus": table.modulus(temperature),
+        strength = model.film_strength(temperature)
+        if columns:
+            out["film_temperature"] = np.full(stress.s.size, temperature)
+        out |= {"film_temperature_K": temperature, "film_modulus": model.film_modulus(temperature),
                 "film_strength": strength}
         m, h = worst["film_stress_meridional"], worst["film_stress_hoop"]
         if m is not None and h is not None:
@@ -404,42 +408,78 @@ def load_table(
     m = check_int("stations", stations, 3)
     if not isinstance(balloon, SizedBalloon):
         raise InputError(f"balloon must be a SizedBalloon, got {type(balloon).__name__}")
-    if altitude is not None:
-        altitude = check_real("altitude", altitude, 0.0, ALTITUDE_MAX, unit="m")
-    fits = (check_real("base_fitting_radius", base_fitting_radius, 0.0, math.inf, unit="m"),
-            check_real("apex_fitting_radius", apex_fitting_radius, 0.0, math.inf, unit="m"))
+    altitude = _checked_altitude(altitude)
+    fits = _checked_fits(base_fitting_radius, apex_fitting_radius)
     shape = balloon.design if shape is None else shape
     _check_shape_of(balloon, shape)
-
-    si = balloon.scales
     t_stations = np.linspace(0.0, 1.0, m)
     # The gore width is that of the design gore (what is cut) at the same arc
     # length, from the design solution itself.
     if model is None:
         model = stress_model(balloon, n, width=width, base_fitting_radius=fits[0],
                              apex_fitting_radius=fits[1])
-    build: dict[str, Any] = {}
     if model is None:
-        p = shape.sample_normalised(t_stations)
-        r_d = p.r if shape is balloon.design else balloon.design.sample(p.s).r
+        return _table(balloon, shape, n, t_stations, altitude)
+    temperature = _film_temperature(model, balloon, altitude, film_temperature)
+    searched = model.worst(shape, t_stations, temperature)
+    return _table(balloon, shape, n, t_stations, altitude, model, temperature, searched)
+
+
+def _checked_altitude(altitude: float | None) -> float | None:
+    return None if altitude is None else check_real("altitude", altitude, 0.0, ALTITUDE_MAX,
+                                                    unit="m")
+
+
+def _checked_fits(base: float, apex: float) -> tuple[float, float]:
+    return (check_real("base_fitting_radius", base, 0.0, math.inf, unit="m"),
+            check_real("apex_fitting_radius", apex, 0.0, math.inf, unit="m"))
+
+
+def _film_temperature(model: StressModel, balloon: SizedBalloon, altitude: float | None,
+                      film_temperature: float | None) -> float | None:
+    """The film's temperature on a shape at ``altitude`` (K; None without a film table),
+    checked against the film table's span."""
+    if not model.has_film:
+        return None
+    temperature = (film_temperatures([altitude], float_altitude=balloon.float_altitude)[0]
+                   if film_temperature is None else
+                   check_real("film_temperature", film_temperature, 0.0, math.inf,
+                              low_open=True, unit="K"))
+    assert model.build.film_table is not None  # has_film says so
+    model.build.film_table.check_span([temperature])
+    return temperature
+
+
+def _stations(balloon: SizedBalloon, shape: Shape, t_stations: np.ndarray,
+              model: StressModel | None, temperature: float | None,
+              searched: tuple[StationStress, dict[str, Worst | None]] | None,
+              columns: bool = True) -> tuple[ShapeSample, dict[str, Any]]:
+    """The shape at the stations and the LoadTable fields of the envelope as built (empty
+    without a build; without ``columns`` its scalars only)."""
+    if model is None or searched is None:
+        return shape.sample_normalised(t_stations), {}
+    stress, worst = searched
+    return stress.sample, _build_fields(model, stress, worst, temperature,
+                                        balloon.envelope_mass * G0, columns)
+
+
+def _table(balloon: SizedBalloon, shape: Shape, n: int, t_stations: np.ndarray,
+           altitude: float | None, model: StressModel | None = None,
+           temperature: float | None = None,
+           searched: tuple[StationStress, dict[str, Worst | None]] | None = None) -> LoadTable:
+    """The LoadTable of a checked shape; ``searched`` is the model's
+    :meth:`~envelope.stress.StressModel.worst` of it at ``t_stations`` (with a build)."""
+    si = balloon.scales
+    p, build = _stations(balloon, shape, t_stations, model, temperature, searched)
+    if model is not None and searched is not None:
+        r_d = p.r_design  # the design solution's own radius (StressModel.at)
     else:
-        temperature = None
-        if model.has_film:
-            temperature = (film_temperatures([altitude], float_altitude=balloon.float_altitude)[0]
-                           if film_temperature is None else
-                           check_real("film_temperature", film_temperature, 0.0, math.inf,
-                                      low_open=True, unit="K"))
-            assert model.build.film_table is not None  # has_film says so
-            model.build.film_table.check_span([temperature])
-        stress, worst = model.worst(shape, t_stations, temperature)
-        p = stress.sample
-        r_d = p.r_design
-        build = _build_fields(model, stress, worst, temperature, balloon.envelope_mass * G0)
+        r_d = p.r if shape is balloon.design else balloon.design.sample(p.s).r
     z = p.z.copy()
     z[0] = 0.0  # the base is the origin by the boundary condition (not 1e-22)
     per_tendon = si.per_tendon(n)
     q_max, s_max = _max_on_polynomial(shape, p.s, p.Q)
-    z_max = float(shape.sample(np.array([s_max])).z[0])
+    z_max = float(shape.values_at(np.array([s_max]) / shape.length, design_radius=False)[3, 0])
     theta0 = shape.theta0
     load_base = per_tendon * shape.tension_base
     tau, a = float(shape.tau), float(shape.a)
@@ -500,8 +540,33 @@ def load_tables(
         that does not span the flight's film temperatures names ``film_table``
         and the range the flight needs.
     """
-    check_int("n_tendons", n_tendons, 3)
-    check_int("stations", stations, 3)
+    checked = _searched(balloon, states, n_tendons, stations, base_fitting_radius,
+                        apex_fitting_radius, width, film_temperature)
+    if checked is None:
+        return ()
+    n, t_stations, model, shapes, altitudes, temps, searched = checked
+    # The largest tension and radius of every shape together (the same values as one
+    # shape at a time).
+    row_maxima(shapes, 1)
+    row_maxima(shapes, 2)
+    return tuple(_table(balloon, sh, n, t_stations, h, model, temp, found)
+                 for sh, h, temp, found in zip(shapes, altitudes, temps, searched,
+                                               strict=True))
+
+
+#: What :func:`_searched` gives: n_tendons, the stations (s/l), the stress model, the shapes,
+#: their altitudes and film temperatures, and each shape's stress search (None without a build).
+Searched = tuple[int, np.ndarray, StressModel | None, list[Shape], list[float | None],
+                 list[float | None], list[tuple[StationStress, dict[str, Worst | None]] | None]]
+
+
+def _searched(balloon: SizedBalloon, states: Sequence[AscentState], n_tendons: int,
+              stations: int, base_fitting_radius: float, apex_fitting_radius: float,
+              width: str, film_temperature: FilmTemperature | None) -> Searched | None:
+    """The checks of :func:`load_tables` and the stress search of all the states' shapes
+    (None for no states)."""
+    n = check_int("n_tendons", n_tendons, 3)
+    m = check_int("stations", stations, 3)
     for i, st in enumerate(states):
         if not isinstance(st, AscentState):
             raise InputError(f"states[{i}] must be an AscentState, got {type(st).__name__}")
@@ -517,14 +582,27 @@ def load_tables(
                                         given=film_temperature))
         table.check_span(flight, "flight's film temperature")
         temps = list(flight)
-    model = stress_model(balloon, n_tendons, width=width,
-                         base_fitting_radius=base_fitting_radius,
+    model = stress_model(balloon, n, width=width, base_fitting_radius=base_fitting_radius,
                          apex_fitting_radius=apex_fitting_radius)
-    return tuple(load_table(balloon, st.shape, n_tendons=n_tendons, stations=stations,
-                            altitude=st.altitude, base_fitting_radius=base_fitting_radius,
-                            apex_fitting_radius=apex_fitting_radius, width=width,
-                            film_temperature=temp, model=model)
-                 for st, temp in zip(states, temps, strict=True))
+    if not states:
+        return None
+    # What load_table checks of each shape, before any is tabulated.
+    _checked_fits(base_fitting_radius, apex_fitting_radius)
+    t_stations = np.linspace(0.0, 1.0, m)
+    shapes = [st.shape for st in states]
+    altitudes: list[float | None] = []
+    shape_temps: list[float | None] = []
+    for st, temp in zip(states, temps, strict=True):
+        altitudes.append(_checked_altitude(st.altitude))
+        _check_shape_of(balloon, st.shape)
+        shape_temps.append(None if model is None else
+                           _film_temperature(model, balloon, altitudes[-1], temp))
+    # All shapes together: one evaluation per step of the search for every shape (the
+    # same values as one shape at a time).
+    searched: list[tuple[StationStress, dict[str, Worst | None]] | None] = (
+        [None] * len(shapes) if model is None else
+        list(model.worst_shapes(shapes, t_stations, shape_temps)))
+    return n, t_stations, model, shapes, altitudes, shape_temps, searched
 
 
 __all__ = ["BUILD_FIELDS", "COLUMN_FIELDS", "LoadTable", "load_table", "load_tables"]

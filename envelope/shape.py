@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any, Self
@@ -249,7 +250,8 @@ class Shape:
         """Largest value of state ``row`` on the solution polynomials, and where.
 
         The candidates are the roots of the polynomials' derivative (and the
-        breaks where it changes sign) and the two poles.
+        breaks where it changes sign) and the two poles. Found once per shape
+        and row (:func:`row_maxima` finds them for several shapes together).
 
         Parameters
         ----------
@@ -261,13 +263,12 @@ class Shape:
         (t, value) : tuple of float
             In ``t = s/l``.
         """
-        one = BPoly(self.polynomials.c[:, :, row], self.polynomials.x)
-        slope = PPoly.from_bernstein_basis(one.derivative())
-        t = np.concatenate(([0.0, 1.0], slope.roots(extrapolate=False)))
-        t = t[np.isfinite(t)]
-        v = evaluate(self.polynomials, self._columns, t)[row]
-        i = int(np.argmax(v))
-        return float(t[i]), float(v[i])
+        return row_maxima((self,), row)[0]
+
+    @cached_property
+    def _row_maxima(self) -> dict[int, tuple[float, float]]:
+        """:meth:`row_maximum` by row, filled as asked (a cache of a pure function)."""
+        return {}
 
     @cached_property
     def _r_max(self) -> tuple[float, float, float]:
@@ -327,13 +328,22 @@ class Shape:
         :meth:`sample` by ``t``, for callers that hold the stations as ``t``
         already (one evaluation of all the polynomials at once).
         """
-        v = evaluate(self.polynomials, self._columns, t)
-        # The poles lie on the axis by the boundary conditions; make it exact.
-        v[2, t <= 0.0] = 0.0
-        v[2, t >= 1.0] = 0.0
-        v[4, t <= 0.0] = 0.0
-        v[4, t >= 1.0] = 0.0
+        v = self.values_at(t)
         return ShapeSample(t * self.length, v[0], v[1], v[2], v[3], v[4])
+
+    def values_at(self, t: np.ndarray, design_radius: bool = True) -> np.ndarray:
+        """theta, Q, r, z (and r_d) at ``t = s/l`` in [0, 1] (unchecked), shape (5 or 4, n).
+
+        The rows of :meth:`sample_normalised`; without ``design_radius`` the r_d
+        row is not evaluated (for callers that take it from the design itself).
+        """
+        return values_at_shapes((self,), t, design_radius)[0]
+
+    @cached_property
+    def _state_polynomials(self) -> BPoly:
+        """:attr:`polynomials` without the r_d row (the same coefficients)."""
+        p = self.polynomials
+        return BPoly.construct_fast(np.ascontiguousarray(p.c[:, :, :4]), p.x, True)
 
     def meridian(self, length_scale: float, weight: float, specific_buoyancy: float,
                  stations: int | np.ndarray = 401) -> Meridian:
@@ -378,6 +388,71 @@ class Shape:
             "tension_apex": self.tension_apex,
             "force_balance_error": self.force_balance_error,
         }
+
+
+def values_at_shapes(shapes: Sequence[Shape], t: np.ndarray,
+                     design_radius: bool = True) -> list[np.ndarray]:
+    """:meth:`Shape.values_at` of each shape at the same ``t`` (unchecked).
+
+    The shapes on one mesh are evaluated as one piecewise polynomial with their
+    columns side by side: each column's arithmetic is its own, so each shape
+    gets the values it gets alone.
+    """
+    t = np.asarray(t, dtype=float)
+    tc = np.clip(t, 0.0, 1.0)
+    at_apex = tc == 1.0
+    pole = (t <= 0.0) | (t >= 1.0)
+    rows = 5 if design_radius else 4
+    out: list[np.ndarray] = [np.empty(0)] * len(shapes)
+    groups: dict[tuple[tuple[int, ...], bytes], list[int]] = {}
+    for j, sh in enumerate(shapes):
+        groups.setdefault((sh.polynomials.c.shape, sh.polynomials.x.tobytes()), []).append(j)
+    for idx in groups.values():
+        polys = [shapes[j].polynomials if design_radius else shapes[j]._state_polynomials
+                 for j in idx]
+        both = polys[0] if len(idx) == 1 else BPoly.construct_fast(
+            np.concatenate([p.c for p in polys], axis=2), polys[0].x, True)
+        values = both(tc)
+        for m, j in enumerate(idx):
+            v = values[:, rows * m:rows * (m + 1)].T
+            # At t = 1 the stored apex column, so that boundary values are reproduced
+            # to the bit (collocation.evaluate); the poles lie on the axis exactly.
+            v[:, at_apex] = shapes[j]._columns[:rows, -1:]
+            v[2, pole] = 0.0
+            if design_radius:
+                v[4, pole] = 0.0
+            out[j] = v
+    return out
+
+
+def row_maxima(shapes: Sequence[Shape], row: int) -> list[tuple[float, float]]:
+    """:meth:`Shape.row_maximum` of each shape, the shapes on one mesh solved together.
+
+    The derivatives of every shape on the same breaks are formed as one
+    piecewise polynomial with a column per shape (the same arithmetic per
+    column as one shape alone, so the same bits), their roots found column by
+    column; each result is kept on its shape.
+    """
+    todo: dict[tuple[int, bytes], list[Shape]] = {}
+    for sh in shapes:
+        if row not in sh._row_maxima:
+            x = sh.polynomials.x
+            todo.setdefault((sh.polynomials.c.shape[0], x.tobytes()), []).append(sh)
+    for group in todo.values():
+        x = group[0].polynomials.x
+        c = np.stack([sh.polynomials.c[:, :, row] for sh in group], axis=-1)
+        slope = PPoly.from_bernstein_basis(BPoly(c, x).derivative()).c
+        for j, sh in enumerate(group):
+            # The roots column by column: scipy's root search of several columns
+            # carries its duplicate check from one column into the next.
+            rts = PPoly.construct_fast(slope[:, :, j], x).roots(extrapolate=False)
+            t = np.concatenate(([0.0, 1.0], rts))
+            t = t[np.isfinite(t)]
+            one = BPoly.construct_fast(sh.polynomials.c[:, :, row:row + 1], x, True)
+            v = evaluate(one, sh._columns[row:row + 1], t)[0]
+            i = int(np.argmax(v))
+            sh._row_maxima[row] = (float(t[i]), float(v[i]))
+    return [sh._row_maxima[row] for sh in shapes]
 
 
 @dataclass(frozen=True)
