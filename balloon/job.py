@@ -249,14 +249,15 @@ def _run_job(mission: Mission, out: Path, start: float, drawer: FigureDrawer,
         products["balloon.usda"] = text
     products["report.md"] = serialise("report_md", summary, states, tables, list(products),
                                       chart)
+    # report.html but its figures, made while the figure worker draws them.
+    page = serialise("report_page", mission.name, products, usd_frames, balloon, states,
+                     (design_table, *tables), gores) if html else None
     drawn = drawer.results()
     svg = {}
     for name, got in drawn.items():
         products[name], svg[name] = got if html else (got, None)
-    if html:
-        products["report.html"] = serialise(
-            "report_html", mission.name, products, usd_frames, balloon, states,
-            (design_table, *tables), gores, svg)
+    if page is not None:
+        products["report.html"] = page.html(svg)
     files = tuple(write_files(out, products, create=True, manifest=True))
     return JobResult(mission, balloon, states, gores, summary, files,
                      time.perf_counter() - start, tables)

@@ -15,8 +15,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import pandas as pd
-import pvlib
 from scipy.interpolate import CubicSpline
 
 from .errors import InputError
@@ -107,6 +105,9 @@ class SunTrack:
         s0 = check_real("solar_constant", solar_constant, 1000.0, 1500.0, unit="W/m^2")
         n = int(math.ceil(span / SUN_GRID_STEP)) + 3
         seconds = np.arange(n, dtype=float) * SUN_GRID_STEP
+        import pandas as pd  # pvlib's and pandas's ~0.4 s of import: only when a flight is flown
+        import pvlib
+
         times = pd.DatetimeIndex([t0 + dt.timedelta(seconds=float(s)) for s in seconds])
         pos = pvlib.solarposition.get_solarposition(times, lat, lon)
         spline = CubicSpline(seconds, pos["elevation"].to_numpy(dtype=float))

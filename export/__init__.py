@@ -55,6 +55,8 @@ EXPORTERS: dict[str, str] = {
     # Reports (summary and products -> Markdown, HTML).
     "report_md": "export.report:report_markdown",
     "report_html": "export.html:job_report_html",
+    # The page but its figures (-> export.html.JobPage; .html(figures) gives the bytes).
+    "report_page": "export.html:job_report_page",
 }
 
 

@@ -197,7 +197,10 @@ def stress_figure(tables: Sequence[LoadTable], labels: Sequence[str],
         ax.grid(True, lw=0.3)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=6, loc=loc, ncol=2)
-    fig.tight_layout()
+    # Fixed margins, as the other figures (tight_layout drew the figure once more to
+    # measure its text: half of this figure's cost); room for five-digit tick labels.
+    _margins(fig, 0.85, 0.15, 0.6, 0.4)
+    fig.subplots_adjust(hspace=0.08)
     return fig
 
 

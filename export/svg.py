@@ -20,7 +20,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from dataclasses import replace
-from xml.sax.saxutils import escape
+from html import escape  # not xml.sax.saxutils: it imports urllib, http and ssl (80 ms)
 
 import numpy as np
 
@@ -153,7 +153,7 @@ def piece_svg_texts(pattern: GorePattern, info: DrawingInfo | None = None, *,
     p, info = check_drawing(pattern, info)
     blank = replace(info, gore_index=None)
     texts = numbered_texts(svg_text(p, blank, laser=laser, stroke_width=stroke_width), p, blank,
-                           encode=lambda v: escape(v))
+                           encode=lambda v: escape(v, quote=False))
     if texts is None:
         texts = [svg_text(p, replace(info, gore_index=i), laser=laser, stroke_width=stroke_width)
                  for i in range(1, p.count + 1)]

@@ -11,17 +11,22 @@ from __future__ import annotations
 
 import re
 from functools import lru_cache
-
-import pint
+from typing import TYPE_CHECKING
 
 from envelope.errors import InputError
+
+if TYPE_CHECKING:
+    import pint
 
 UNIT_SYSTEMS = ("SI", "US")
 
 
 @lru_cache(maxsize=1)
 def registry() -> pint.UnitRegistry[float]:
-    """The one pint registry (building one takes ~0.1 s)."""
+    """The one pint registry (building one takes ~0.1 s, importing pint ~0.3 s: only for
+    U.S. units, so an SI job never imports it)."""
+    import pint
+
     return pint.UnitRegistry()
 
 

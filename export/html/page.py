@@ -22,6 +22,7 @@ import html
 import io
 import re
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 from markdown_it import MarkdownIt
@@ -154,6 +155,68 @@ def load_tables_html(loads_md: str, tables: Sequence[LoadTable]) -> str:
     return "\n".join(out)
 
 
+@dataclass(frozen=True)
+class Page:
+    """``report.html`` but its figures: every part that does not need them, made already.
+
+    The job makes it while its figures are drawn (:mod:`balloon.figures`) and
+    calls :meth:`html` with their SVG when they are done; the bytes are
+    those of :func:`report_html` on the same arguments.
+    """
+
+    body: str  #: report.md as HTML, its figures still <img> links
+    tables: str  #: the load tables' section
+    head: str  #: the page up to <main>
+    tail: str  #: the licence, the viewer's data and script, to the end
+    viewer: str  #: the 3D viewer's section
+
+    def html(self, figures: Mapping[str, bytes]) -> bytes:
+        """The whole page, UTF-8, with ``figures`` (SVG of each figure, by the PNG name)."""
+        body = _figures(self.body, figures)
+        # The viewer goes first, after the introduction; the load tables before the files.
+        first_h2 = body.find("<h2>")
+        body = (body[:first_h2] + self.viewer + body[first_h2:] if first_h2 >= 0
+                else body + self.viewer)
+        files = body.find("<h2>Files</h2>")
+        body = (body[:files] + self.tables + body[files:] if files >= 0
+                else body + self.tables)
+        return (self.head + body + self.tail).encode("utf-8")
+
+
+def report_page(report_md: str, loads_md: str, tables: Sequence[LoadTable],
+                viewer: dict[str, Any], *, title: str) -> Page:
+    """:func:`report_html` but its figures: the :class:`Page` to finish with them."""
+    shown, total = len(viewer["frames"]), viewer["totalFrames"]
+    note = (f"Drag to orbit, scroll to zoom, right-drag to pan. The slider and Play run "
+            f"through the ascent from launch to float: {shown} shapes"
+            + (" (every altitude)" if shown == total else f" of the {total} altitudes")
+            + f", {viewer['nGores']} gores, the tendons as dark lines. "
+              "The tendon-load colour scale is one for the whole ascent; the pressure "
+              "scale follows each shape (it spans orders of magnitude from launch to float), "
+              "zero at its middle. The collapsed film "
+              "below the gas bubble is drawn as a thin tube, as in the USD scene.")
+    licence = ("<details><summary>three.js licence (the 3D viewer's library, r170)</summary>"
+               f"<pre>{html.escape(three_licence())}</pre></details>")
+    head = (
+        '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
+        f'<meta http-equiv="Content-Security-Policy" content="{CSP}">\n'
+        f"<title>{html.escape(title)}</title>\n"
+        '<link rel="icon" href="data:,">\n'  # no favicon request
+        f"<style>{_CSS}</style>\n"
+        f'<script type="importmap">\n{import_map()}\n</script>\n'
+        '</head>\n<body data-viewer="loading">\n<main>\n'
+    )
+    tail = (
+        f"\n{licence}\n</main>\n"
+        f'<script type="application/json" id="balloon-data">{json_script(viewer)}</script>\n'
+        f'<script type="module">\n{viewer_script()}</script>\n'
+        "</body>\n</html>\n"
+    )
+    return Page(_MD.render(report_md), load_tables_html(loads_md, tables), head, tail,
+                _VIEWER.replace("{note}", html.escape(note)))
+
+
 def report_html(report_md: str, loads_md: str, tables: Sequence[LoadTable],
                 figures: Mapping[str, bytes], viewer: dict[str, Any], *,
                 title: str) -> bytes:
@@ -174,37 +237,4 @@ def report_html(report_md: str, loads_md: str, tables: Sequence[LoadTable],
     title : str
         The page title.
     """
-    body = _figures(_MD.render(report_md), figures)
-    shown, total = len(viewer["frames"]), viewer["totalFrames"]
-    note = (f"Drag to orbit, scroll to zoom, right-drag to pan. The slider and Play run "
-            f"through the ascent from launch to float: {shown} shapes"
-            + (" (every altitude)" if shown == total else f" of the {total} altitudes")
-            + f", {viewer['nGores']} gores, the tendons as dark lines. "
-              "The tendon-load colour scale is one for the whole ascent; the pressure "
-              "scale follows each shape (it spans orders of magnitude from launch to float), "
-              "zero at its middle. The collapsed film "
-              "below the gas bubble is drawn as a thin tube, as in the USD scene.")
-    viewer_html = _VIEWER.replace("{note}", html.escape(note))
-    # The viewer goes first, after the introduction; the load tables before the files.
-    first_h2 = body.find("<h2>")
-    body = body[:first_h2] + viewer_html + body[first_h2:] if first_h2 >= 0 else body + viewer_html
-    tables_html = load_tables_html(loads_md, tables)
-    files = body.find("<h2>Files</h2>")
-    body = body[:files] + tables_html + body[files:] if files >= 0 else body + tables_html
-    licence = ("<details><summary>three.js licence (the 3D viewer's library, r170)</summary>"
-               f"<pre>{html.escape(three_licence())}</pre></details>")
-    page = (
-        '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
-        '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
-        f'<meta http-equiv="Content-Security-Policy" content="{CSP}">\n'
-        f"<title>{html.escape(title)}</title>\n"
-        '<link rel="icon" href="data:,">\n'  # no favicon request
-        f"<style>{_CSS}</style>\n"
-        f'<script type="importmap">\n{import_map()}\n</script>\n'
-        '</head>\n<body data-viewer="loading">\n<main>\n'
-        f"{body}\n{licence}\n</main>\n"
-        f'<script type="application/json" id="balloon-data">{json_script(viewer)}</script>\n'
-        f'<script type="module">\n{viewer_script()}</script>\n'
-        "</body>\n</html>\n"
-    )
-    return page.encode("utf-8")
+    return report_page(report_md, loads_md, tables, viewer, title=title).html(figures)
