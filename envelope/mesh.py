@@ -30,14 +30,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
-import manifold3d
 import numpy as np
-import trimesh
 
 from envelope.errors import BalloonError, InputError
 from envelope.profile import Meridian
 from envelope.validate import check_int, check_real
+
+if TYPE_CHECKING:  # trimesh and manifold3d are imported where a mesh is built or checked:
+    import trimesh  # the job's solves do not wait for their 0.2 s (the figures do not need them)
 
 __all__ = [
     "MAX_SEGMENTS",
@@ -170,6 +172,8 @@ def revolve(meridian: Meridian, segments: int = 128) -> trimesh.Trimesh:
     m = check_int("segments", segments, 3, MAX_SEGMENTS)
     verts = mesh_vertices(meridian, m)
     faces = revolve_faces(meridian.n_stations, m)
+    import trimesh
+
     mesh = trimesh.Trimesh(vertices=verts, faces=faces, process=False, validate=False)
     mesh.metadata.update(segments=m, n_stations=meridian.n_stations)
     check_mesh(mesh)
@@ -335,6 +339,8 @@ def check_mesh(mesh: trimesh.Trimesh, *, topology: bool = True) -> None:
         raise MeshError("mesh winding is not consistent")
     if not mesh.volume > 0.0:
         raise MeshError(f"mesh volume is {mesh.volume!r} m^3, not > 0 (inside out?)")
+    import manifold3d
+
     solid = manifold3d.Manifold(
         manifold3d.Mesh(
             vert_properties=np.ascontiguousarray(mesh.vertices, dtype=np.float32),

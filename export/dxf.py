@@ -107,11 +107,15 @@ def _text(msp: Any, t: Text, scale: float) -> None:
 
 def _polyline(msp: Any, points: np.ndarray, layer: str, closed: bool, r12: bool) -> None:
     """One polyline from all its points in one call (LWPOLYLINE, or POLYLINE in R12)."""
-    pts = points.tolist()
     if r12:
-        msp.add_polyline2d(pts, close=closed, dxfattribs={"layer": layer})
+        msp.add_polyline2d(points.tolist(), close=closed, dxfattribs={"layer": layer})
     else:
-        msp.add_lwpolyline(pts, format="xy", close=closed, dxfattribs={"layer": layer})
+        e = msp.add_lwpolyline([], format="xy", close=closed, dxfattribs={"layer": layer})
+        # The vertex array at once, as ezdxf stores it (x, y, start width, end width,
+        # bulge; the widths and bulge 0, as format="xy" appends them): ezdxf appends one
+        # point at a time by concatenation, quadratic in the points (a gore has thousands).
+        xy = np.asarray(points, dtype=np.float64)
+        e.lwpoints.set(np.column_stack([xy, np.zeros((len(xy), 3))]))
 
 
 def gore_document(pattern: GorePattern, info: DrawingInfo | None = None, *,

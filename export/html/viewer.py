@@ -57,8 +57,9 @@ def _b64(array: np.ndarray, dtype: str) -> str:
         raise BalloonError("viewer data holds non-finite values")
     # Deflate takes the frames to about a third (rings share z, the collapsed
     # film one radius); the page inflates them with the browser's own
-    # DecompressionStream("deflate").
-    return base64.b64encode(zlib.compress(a.tobytes(), 9)).decode("ascii")
+    # DecompressionStream("deflate"). Level 1: 3 % larger than level 9 on the
+    # examples, at a sixth of its time (level 9 was a third of the page's).
+    return base64.b64encode(zlib.compress(a.tobytes(), 1)).decode("ascii")
 
 
 def shown_frames(count: int, most: int = MAX_FRAMES) -> list[int]:
