@@ -5,7 +5,9 @@ times (CPU seconds of this process and of the children it reaped, so a busy
 machine does not inflate the figures the way wall time is inflated) the
 imports of the job's libraries (but matplotlib, which the figure worker
 imports), :func:`balloon.pipeline.design_mission`, and every ``serialise``
-call of :mod:`balloon.job` by product. Figures drawn in the background
+call of :mod:`balloon.job` by product (``report_page`` is report.html but
+its figures, made while the worker draws them; putting their SVG in is in
+the rest of run_job). Figures drawn in the background
 worker, its matplotlib import included, are counted in the children's CPU
 time (the row ``background figures``).
 
@@ -82,7 +84,7 @@ def profile_job(html: bool = True) -> dict[str, Any]:
     background = _kids() - kids0
     if background > 0:
         shares["background figures (children)"] = background
-    shares["rest of run_job (meshes, film stress, write)"] = job_cpu - sum(
+    shares["rest of run_job (meshes, film stress, report.html's figures, write)"] = job_cpu - sum(
         v for k, v in shares.items() if k != "imports")
     del pipeline
     return {"shares": dict(shares), "cpu_s": _cpu() - c0, "wall_s": time.perf_counter() - w0,
