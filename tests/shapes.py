@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache, lru_cache
 
 import numpy as np
 from scipy.integrate import cumulative_trapezoid
@@ -155,3 +155,23 @@ def capped():
     kw = dict(n_tendons=N, stations=101, base_fitting_radius=BASE_FIT,
               apex_fitting_radius=APEX_FIT)
     return b, states, load_table(b, **kw), load_tables(b, states, **kw)
+
+
+#: The ascent of the stress tests: launch, the tropopause's cold, float.
+ALTITUDES = (0.0, 9000.0, 13000.0, 20000.0, 30000.0, 37200.0)
+
+
+@cache
+def stress_flight(stiffness: float | None = STIFFNESS, tapes: bool = True, width: str = "arc",
+                  table: FilmTable = FILM_TABLE):
+    """The capped heavy-lift balloon (tapes optional): its tables along :data:`ALTITUDES`."""
+    build = EnvelopeBuild(caps=CAPS, tape_linear_density=0.006 if tapes else None,
+                          tape_strength=STRENGTH if tapes else None,
+                          n_tapes=N if tapes else None, film_table=table,
+                          tape_stiffness=stiffness if tapes else None)
+    b = size_balloon(2500.0, FILM, float_altitude=37200.0, build=build)
+    states = ascent_states(b, ALTITUDES)
+    tables = load_tables(b, states, n_tendons=N, stations=101, base_fitting_radius=BASE_FIT,
+                         apex_fitting_radius=APEX_FIT, width=width)
+    return b, states, tables
+

@@ -74,17 +74,20 @@ def _workers(proc: subprocess.Popen, timeout: float = 60.0) -> list[int]:
 
 @pytest.mark.slow
 def test_a_killed_worker_fails_only_its_case_and_the_sweep_says_so(tmp_path):
-    proc = _start_sweep(tmp_path, 40)
-    _workers(proc)
+    # Enough cases that the sweep is still running a second after its workers started
+    # (a case is about 0.1 s since the batched stress search).
+    cases = 120
+    proc = _start_sweep(tmp_path, cases)
+    workers = _workers(proc)
     time.sleep(1.0)  # some cases done, others running or queued
-    os.kill(_workers(proc)[0], signal.SIGKILL)
+    os.kill(workers[0], signal.SIGKILL)
     out, err = proc.communicate(timeout=300)
     assert proc.returncode == EXIT_CASES_FAILED, err
     line = assert_one_line(proc.returncode, err, EXIT_CASES_FAILED, "failed for a reason other")
     assert "1 case " in line
     with open(tmp_path / "o" / "sweep.csv") as f:
         rows = list(csv.DictReader(f))
-    assert [int(r["case"]) for r in rows] == list(range(40))
+    assert [int(r["case"]) for r in rows] == list(range(cases))
     died = [r for r in rows if r["error"]]
     assert len(died) == 1 and "worker process died (killed by signal 9)" in died[0]["error"]
     assert all(float(r["volume_m3"]) > 0 for r in rows if not r["error"])

@@ -8,7 +8,6 @@ the SPEC, or taken from an analytic limit; never from the stress module.
 from __future__ import annotations
 
 import math
-from functools import cache
 
 import numpy as np
 import pytest
@@ -22,34 +21,22 @@ from envelope.loads import load_table, load_tables
 from envelope.lobe import lobe_radius
 from envelope.sizing import ascent_states, size_balloon
 from envelope.stress import film_share, film_stress_hoop, stress_model
+from tests.shapes import (
+    ALTITUDES,
+    APEX_FIT,
+    BASE_FIT,
+    FILM,
+    FILM_TABLE,
+    STIFFNESS,
+    STRENGTH,
+    N,
+)
+from tests.shapes import stress_flight as flight
 
-N = 159
-FILM = 0.0189                   # kg/m^2, 20.5 um of polyethylene
-CAPS = ((45.0, 0.0189), (25.0, 0.0189))
 TAPE = 0.006                    # kg/m
-STRENGTH = 1800.0               # N
-EA = 2.0e5                      # N per unit strain
 RHO = 920.0                     # kg/m^3
-BASE_FIT, APEX_FIT = 0.3, 0.6
-#: Illustrative rows (cold film stiffer and stronger), K, Pa, Pa.
-TABLE = FilmTable(((190.0, 1.0e9, 4.0e7), (300.0, 2.0e8, 1.5e7)))
-ALTITUDES = (0.0, 9000.0, 13000.0, 20000.0, 30000.0, 37200.0)
+EA, TABLE = STIFFNESS, FILM_TABLE
 G = 9.80665
-
-
-@cache
-def flight(stiffness: float | None = EA, tapes: bool = True, width: str = "arc",
-           table: FilmTable = TABLE):
-    """The heavy-lift balloon with caps (and tapes): its tables at float and along the ascent."""
-    build = EnvelopeBuild(caps=CAPS, tape_linear_density=TAPE if tapes else None,
-                          tape_strength=STRENGTH if tapes else None,
-                          n_tapes=N if tapes else None, film_table=table,
-                          tape_stiffness=stiffness if tapes else None)
-    b = size_balloon(2500.0, FILM, float_altitude=37200.0, build=build)
-    states = ascent_states(b, ALTITUDES)
-    tables = load_tables(b, states, n_tendons=N, stations=101, base_fitting_radius=BASE_FIT,
-                         apex_fitting_radius=APEX_FIT, width=width)
-    return b, states, tables
 
 
 def _thickness(t, b):

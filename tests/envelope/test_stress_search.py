@@ -19,7 +19,8 @@ from envelope.collocation import evaluate
 from envelope.shape import row_maxima
 from envelope.sizing import ascent_states
 from envelope.stress import FIGURES, stress_model
-from tests.envelope.test_stress import ALTITUDES, APEX_FIT, BASE_FIT, N, flight
+from tests.shapes import ALTITUDES, APEX_FIT, BASE_FIT, N
+from tests.shapes import stress_flight as flight
 
 ZOOM = 31
 

@@ -11,7 +11,8 @@ from envelope.errors import InputError
 from envelope.loads import load_tables
 from envelope.sizing import ascent_states, size_balloon
 from envelope.worst import WorstFigures, worst_figures
-from tests.envelope.test_stress import ALTITUDES, APEX_FIT, BASE_FIT, N, flight
+from tests.shapes import ALTITUDES, APEX_FIT, BASE_FIT, N
+from tests.shapes import stress_flight as flight
 
 KW = dict(n_tendons=N, stations=101, base_fitting_radius=BASE_FIT, apex_fitting_radius=APEX_FIT)
 
