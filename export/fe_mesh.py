@@ -263,8 +263,9 @@ def gore_mesh(balloon: SizedBalloon, gores: GorePattern, *, film_modulus: float,
     rows = row_s.size
     n_el = (rows - 1) * across
     if n_el > MAX_ELEMENTS:
-        raise InputError(f"across = {across}, along = {along} give {n_el} elements; allowed "
-                         f"at most {MAX_ELEMENTS}", key="along")
+        graded = "" if grading is None else f", grading = {grading:g}"
+        raise InputError(f"across = {across}, along = {along}{graded} give {n_el} elements; "
+                         f"allowed at most {MAX_ELEMENTS}", key="along")
     p = design.sample(row_s / si_len)
     r, z = p.r * si_len, p.z * si_len
     u = np.linspace(0.0, 1.0, across + 1)
