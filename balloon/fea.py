@@ -1,6 +1,6 @@
 """The finite-element check of the float stresses: deck, CalculiX run, comparison (docs/fea.md).
 
-:func:`fea_check` writes the deck of one gore (:mod:`export.fe_mesh`,
+:func:`fea_check` writes the deck of one gore (:mod:`gores.fe_mesh`,
 :mod:`export.fe_deck`) into a temporary folder, runs ``ccx`` on it when it is
 on PATH (a bounded wall time, bounded threads), reads the ``.dat`` results
 (:mod:`export.ccx_results`) and compares them, station by station along the
@@ -46,7 +46,7 @@ from envelope.stress import (
 from envelope.validate import check_int, check_real
 from export.ccx_results import CcxResults, read_dat
 from export.fe_deck import fe_deck
-from export.fe_mesh import ACROSS, ALONG, FILM_POISSON, GoreMesh, gore_mesh
+from gores.fe_mesh import ACROSS, ALONG, FILM_POISSON, GoreMesh, gore_mesh
 from gores.result import GorePattern
 
 if TYPE_CHECKING:
@@ -434,9 +434,9 @@ def fea_check(balloon: SizedBalloon, gores: GorePattern, *, film_modulus: float,
     film_poisson : float
         In [0, 0.5).
     across, along : int
-        Mesh density (see :func:`export.fe_mesh.gore_mesh`).
+        Mesh density (see :func:`gores.fe_mesh.gore_mesh`).
     grading : float, optional
-        Rows closed up near the fittings (see :func:`export.fe_mesh.gore_mesh`).
+        Rows closed up near the fittings (see :func:`gores.fe_mesh.gore_mesh`).
     title : str
         The deck's heading.
     timeout : float

@@ -1,6 +1,6 @@
 """A CalculiX/Abaqus input deck (.inp) of one gore of the float balloon (docs/fea.md).
 
-:func:`fe_deck` turns a :class:`~export.fe_mesh.GoreMesh` into the text of a
+:func:`fe_deck` turns a :class:`~gores.fe_mesh.GoreMesh` into the text of a
 deck: SI units throughout (m, N, kg, s, Pa). What it holds:
 
 - the film as membrane elements (``M3D4``) or, with ``element="S4"``, thin
@@ -35,8 +35,7 @@ import numpy as np
 from envelope.atmosphere import G0
 from envelope.errors import InputError
 from envelope.validate import check_int, check_real
-
-from .fe_mesh import TAPE_AREA, GoreMesh
+from gores.fe_mesh import TAPE_AREA, GoreMesh
 
 #: Film and tape element types the deck can be written with.
 ELEMENTS = ("S4", "M3D4")

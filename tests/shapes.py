@@ -175,3 +175,28 @@ def stress_flight(stiffness: float | None = STIFFNESS, tapes: bool = True, width
                          apex_fitting_radius=APEX_FIT, width=width)
     return b, states, tables
 
+
+#: The FE deck's balloon: capped.toml's payload and film, arc-width gores.
+FE_PAYLOAD, FE_BUOYANCY = 2500.0, 0.04916
+
+
+@lru_cache(maxsize=2)
+def fe_balloon(tapes: bool) -> tuple[SizedBalloon, GorePattern]:
+    """examples/capped.toml's balloon (two caps, 159 tapes of 6 g/m) or the same tapeless,
+    and its gores."""
+    build = EnvelopeBuild(caps=CAPS if tapes else (), n_tapes=N if tapes else None,
+                          tape_linear_density=0.006 if tapes else None, film_density=920.0)
+    balloon = size_balloon(FE_PAYLOAD, FILM, specific_buoyancy=FE_BUOYANCY, build=build)
+    gores = cut_gores(balloon.meridian(stations=2001), count=N, seam_allowance=0.012,
+                      base_fitting_radius=0.3, apex_fitting_radius=0.6, areal_density=FILM)
+    return balloon, gores
+
+
+def fe_mesh(bg: tuple[SizedBalloon, GorePattern], **kw):
+    """The gore mesh of :func:`fe_balloon` at E = 0.3 GPa and (with tapes) EA = 20 kN."""
+    from gores.fe_mesh import gore_mesh
+
+    balloon, gores = bg
+    ea = 2.0e4 if balloon.build is not None and balloon.build.has_tapes else None
+    return gore_mesh(balloon, gores, film_modulus=3.0e8, tape_stiffness=ea, **kw)
+

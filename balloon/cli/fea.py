@@ -95,7 +95,7 @@ def _safety_line(c: FeaComparison, mission: Mission) -> str | None:
 def run(args: argparse.Namespace) -> int:
     """Write the deck, run ccx, write the comparison; returns the exit status."""
     from envelope.errors import InputError
-    from export.fe_mesh import ACROSS, ALONG
+    from gores.fe_mesh import ACROSS, ALONG
 
     from ..atomic import check_output, write_files
     from ..fea import fea_check

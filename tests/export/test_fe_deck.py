@@ -14,40 +14,21 @@ import meshio
 import numpy as np
 import pytest
 
-from envelope import EnvelopeBuild, InputError, size_balloon
+from envelope import InputError
 from envelope.atmosphere import G0
 from export.fe_deck import fe_deck
-from export.fe_mesh import gore_mesh
-from gores import cut_gores
-
-#: examples/capped.toml's balloon: 2.5 t, 20.5 um film, two caps, 159 tapes of 6 g/m.
-PAYLOAD, FILM, B, N = 2500.0, 0.0189, 0.04916, 159
-CAPS = ((45.0, 0.0189), (25.0, 0.0189))
-
-
-def _balloon(tapes: bool):
-    build = EnvelopeBuild(caps=CAPS if tapes else (), n_tapes=N if tapes else None,
-                          tape_linear_density=0.006 if tapes else None, film_density=920.0)
-    balloon = size_balloon(PAYLOAD, FILM, specific_buoyancy=B, build=build)
-    gores = cut_gores(balloon.meridian(stations=2001), count=N, seam_allowance=0.012,
-                      base_fitting_radius=0.3, apex_fitting_radius=0.6, areal_density=FILM)
-    return balloon, gores
+from tests.shapes import FE_PAYLOAD as PAYLOAD
+from tests.shapes import FILM, N, fe_balloon, fe_mesh
 
 
 @pytest.fixture(scope="module")
 def capped():
-    return _balloon(True)
+    return fe_balloon(True)
 
 
 @pytest.fixture(scope="module")
 def tapeless():
-    return _balloon(False)
-
-
-def _mesh(bg, **kw):
-    balloon, gores = bg
-    ea = 2.0e4 if balloon.build.has_tapes else None
-    return gore_mesh(balloon, gores, film_modulus=3.0e8, tape_stiffness=ea, **kw)
+    return fe_balloon(False)
 
 
 def _block(deck: str, keyword: str) -> list[str]:
@@ -95,7 +76,7 @@ def test_meshio_reads_the_deck_and_its_totals_are_right(which, request, tmp_path
     balloon, gores = bg
     # Flat facets are shorter than the curved meridian by about (ds/R)^2/24: the coarse
     # default (24 along) is 2e-3 short; 60 along is within 1e-3.
-    mesh = _mesh(bg, along=60)
+    mesh = fe_mesh(bg, along=60)
     deck = fe_deck(mesh, tape_element="T3D2", stabilisation=None)
     m = _read(deck, tmp_path)
     quads = np.concatenate([c.data for c in m.cells if c.type == "quad"])
@@ -153,7 +134,7 @@ def test_meshio_reads_the_deck_and_its_totals_are_right(which, request, tmp_path
 
 
 def test_the_default_deck_has_the_same_mesh_and_loads(capped):
-    mesh = _mesh(capped)
+    mesh = fe_mesh(capped)
     plain = fe_deck(mesh, tape_element="T3D2", stabilisation=None)
     deck = fe_deck(mesh, stabilisation=5.0)
     assert _block(deck, "*NODE,") == _block(plain, "*NODE,")
@@ -171,76 +152,11 @@ def test_the_default_deck_has_the_same_mesh_and_loads(capped):
     assert deck.count("*STEP") == 2 and "*MODEL CHANGE, TYPE=ELEMENT, REMOVE\nGROUND" in deck
 
 
-def test_rows_lie_on_the_cap_edges_and_caps_are_thicker(capped):
-    balloon, _ = capped
-    mesh = _mesh(capped)
-    length = balloon.meridian_length
-    for c, _ in CAPS:
-        assert np.min(np.abs(mesh.row_s - (length - c))) < 1e-9
-    t0 = FILM / 920.0
-    s = mesh.element_s
-    assert np.allclose(mesh.thickness[s < length - 45.0], t0)
-    assert np.allclose(mesh.thickness[s > length - 25.0], 3 * t0)
-
-
-def _elongation(mesh) -> np.ndarray:
-    """Length over width of each band's elements (the width at the band's wider row)."""
-    rows = mesh.nodes.reshape(mesh.rows, mesh.across + 1, 3)
-    width = np.linalg.norm(rows[:, 1] - rows[:, 0], axis=1)
-    return np.diff(mesh.row_s) / np.maximum(width[1:], width[:-1])
-
-
-def test_graded_rows_bound_the_elements_near_the_fittings(capped):
-    even, graded = _mesh(capped), _mesh(capped, grading=3.0)
-
-    def yardstick(mesh):  # the elongation of the band at the widest parallel
-        r = np.hypot(mesh.nodes[:: mesh.across + 1, 0], mesh.nodes[:: mesh.across + 1, 1])
-        return _elongation(mesh)[min(np.argmax(r), mesh.rows - 2)]
-
-    assert np.max(_elongation(even)) > 9 * yardstick(even)  # the long thin ends (117 vs 12.2)
-    assert np.max(_elongation(graded)) <= 3.0 * yardstick(graded) * (1 + 1e-9)
-    # Grading only shortens elements, and the caps' edges stay rows.
-    assert np.max(np.diff(graded.row_s)) <= np.max(np.diff(even.row_s)) * (1 + 1e-12)
-    assert graded.rows > even.rows
-    for c, _ in CAPS:
-        assert np.min(np.abs(graded.row_s - (capped[0].meridian_length - c))) < 1e-9
-
-
-def _area(mesh) -> float:
-    return mesh.n_gores * np.linalg.norm(_areas(mesh.nodes, mesh.film), axis=1).sum()
-
-
-def test_the_film_area_converges_at_second_order(capped):
-    _, gores = capped
-    err = [gores.total_finished_area - _area(_mesh(capped, along=n)) for n in (24, 48, 96)]
-    assert all(e > 0 for e in err)  # chords inside the curved surface
-    assert 3.0 < err[0] / err[1] < 5.0 and 3.0 < err[1] / err[2] < 5.0
-
-
-@pytest.mark.parametrize("kw, key", [
-    ({"across": 3}, "across"), ({"across": 1}, "across"), ({"along": 2}, "along"),
-    ({"film_modulus": -1.0}, "film_modulus"), ({"film_poisson": 0.5}, "film_poisson"),
-    ({"tape_stiffness": None}, "tape_stiffness"), ({"grading": 0.5}, "grading"),
-    ({"grading": float("nan")}, "grading")])
-def test_bad_mesh_input_names_the_argument(capped, kw, key):
-    balloon, gores = capped
-    args = {"film_modulus": 3.0e8, "tape_stiffness": 2.0e4} | kw
-    with pytest.raises(InputError) as err:
-        gore_mesh(balloon, gores, **args)
-    assert key in str(err.value)
-
-
-def test_tape_stiffness_without_tapes_is_refused(tapeless):
-    balloon, gores = tapeless
-    with pytest.raises(InputError, match="tape_stiffness"):
-        gore_mesh(balloon, gores, film_modulus=3.0e8, tape_stiffness=1.0e4)
-
-
 @pytest.mark.parametrize("kw, key", [({"element": "C3D8"}, "element"),
                                      ({"tape_element": "B31"}, "tape_element"),
                                      ({"stabilisation": 0.0}, "stabilisation"),
                                      ({"increment": 2.0}, "increment")])
 def test_bad_deck_input_names_the_argument(tapeless, kw, key):
     with pytest.raises(InputError) as err:
-        fe_deck(_mesh(tapeless), **kw)
+        fe_deck(fe_mesh(tapeless), **kw)
     assert key in str(err.value)
