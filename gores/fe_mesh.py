@@ -236,8 +236,8 @@ def gore_mesh(balloon: SizedBalloon, gores: GorePattern, *, film_modulus: float,
     if build is not None and build.tape_linear_density is not None:
         w_t = build.tape_linear_density
     if build is not None and has_tapes and build.n_tapes != gores.count:
-        raise InputError(f"gores.count = {gores.count} differs from the build's "
-                         f"{build.n_tapes} tapes", key="gores")
+        raise InputError(f"gores has {gores.count} gores, the build {build.n_tapes} tapes: "
+                         "one tape per seam needs as many", key="gores")
     if has_tapes:
         ea = check_real("tape_stiffness", tape_stiffness, 0.0, math.inf, low_open=True, unit="N")
     elif tape_stiffness is not None:
