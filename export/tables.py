@@ -41,6 +41,8 @@ import math
 from collections.abc import Iterable, Sequence
 from typing import Any
 
+import numpy as np
+
 from envelope.errors import InputError
 from envelope.loads import BUILD_FIELDS, COLUMN_FIELDS, LoadTable
 from envelope.scales import no_negative_zero
@@ -146,10 +148,31 @@ def load_table_csv(table: LoadTable) -> str:
     InputError
         If ``table`` is not a :class:`LoadTable`.
     """
+    header, rows = load_table_cells(table)
+    return csv_text(header, rows)
+
+
+def _fixed_column(values: np.ndarray, decimals: int) -> list[str]:
+    """:func:`_fixed` of every value of a column: one format call per value, the
+    non-finite values and the few that could read ``-0.000`` checked apart."""
+    x = np.asarray(values, dtype=np.float64)
+    out = list(map(f"{{:.{decimals}f}}".format, x.tolist()))
+    with np.errstate(invalid="ignore"):
+        odd = ~np.isfinite(x) | (np.signbit(x) & (x > -(10.0 ** -decimals)))
+    for i in np.flatnonzero(odd).tolist():
+        out[i] = _fixed(float(x[i]), decimals)
+    return out
+
+
+def load_table_cells(table: LoadTable) -> tuple[list[str], list[list[str]]]:
+    """The CSV header and rows of one load table, as text (:func:`load_table_csv`'s cells;
+    ``report.html`` shows the same numbers)."""
     t = _check_table(table)
-    cols = [(getattr(t, f), _COLUMN_DECIMALS.get(f, DECIMALS)) for f in t.column_fields]
-    rows = [[str(i + 1), *(_fixed(c[i], k) for c, k in cols)] for i in range(t.n_stations)]
-    return csv_text(("station", *(_name(f) for f in t.column_fields)), rows)
+    cols = [_fixed_column(getattr(t, f), _COLUMN_DECIMALS.get(f, DECIMALS))
+            for f in t.column_fields]
+    stations = [str(i + 1) for i in range(t.n_stations)]
+    rows = [list(r) for r in zip(stations, *cols, strict=True)]
+    return ["station", *(_name(f) for f in t.column_fields)], rows
 
 
 def _name(field: str) -> str:
@@ -292,8 +315,8 @@ def load_tables_markdown(design_table: LoadTable, ascent_tables: Sequence[LoadTa
                                      ("max_film_stress_hoop_Pa", "Max film hoop stress (Pa)"),
                                      ("min_film_safety_factor", "Min film safety factor"))
                  if k in s]
-        rows = [[_md_number(t.summary()[k]) for k in (*keys, *(k for k, _ in extra))]
-                for t in ascent]
+        rows = [[_md_number(ts[k]) for k in (*keys, *(k for k, _ in extra))]
+                for ts in (t.summary() for t in ascent)]
         lines += ["## Ascent", "", *_md_table((*header, *(h for _, h in extra)), rows), ""]
     for t in (design, *ascent):
         ts = t.summary()
@@ -306,4 +329,4 @@ def load_tables_markdown(design_table: LoadTable, ascent_tables: Sequence[LoadTa
 
 
 __all__ = ["ASCENT_COLUMNS", "BUILD_COLUMN_NAMES", "COLUMN_NAMES", "ascent_table_csv",
-           "load_table_csv", "load_tables_json", "load_tables_markdown",]
+           "load_table_cells", "load_table_csv", "load_tables_json", "load_tables_markdown",]

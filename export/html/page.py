@@ -17,9 +17,7 @@ gives the same page.
 
 from __future__ import annotations
 
-import csv
 import html
-import io
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -29,7 +27,7 @@ from markdown_it import MarkdownIt
 
 from envelope.errors import InputError
 from envelope.loads import LoadTable
-from export.tables import load_table_csv
+from export.tables import load_table_cells
 
 from .svg_inline import inline_svg
 from .viewer import import_map, json_script, three_licence, viewer_script
@@ -121,9 +119,9 @@ def _figures(body: str, figures: Mapping[str, bytes]) -> str:
 
 
 def _station_table(table: LoadTable) -> str:
-    rows = list(csv.reader(io.StringIO(load_table_csv(table))))
-    head = "".join(f"<th>{html.escape(_COLUMN_LABELS.get(h, h))}</th>" for h in rows[0])
-    body = "\n".join("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in rows[1:])
+    header, rows = load_table_cells(table)  # the cells of load_table_csv: numbers or empty
+    head = "".join(f"<th>{html.escape(_COLUMN_LABELS.get(h, h))}</th>" for h in header)
+    body = "\n".join("<tr><td>" + "</td><td>".join(r) + "</td></tr>" for r in rows)
     return (f'<div class="scroll"><table class="stations"><thead><tr>{head}</tr></thead>'
             f"<tbody>\n{body}\n</tbody></table></div>")
 

@@ -146,3 +146,17 @@ def test_bad_input_raises(tables):
         load_tables_markdown(None, ascent)  # type: ignore[arg-type]
     with pytest.raises(InputError, match=r"states\[0\] is not an AscentState"):
         ascent_table_csv([design])  # type: ignore[list-item]
+
+
+def test_column_formatting_matches_the_scalar_one() -> None:
+    """The column-at-once formatting of the CSV cells gives each value's scalar text:
+    negative zero and values that round to it without a sign, NaN and inf empty."""
+    from export.tables import _fixed, _fixed_column
+
+    rng = np.random.default_rng(7)
+    values = np.concatenate([
+        [0.0, -0.0, -4e-7, -5e-7, -5.000001e-7, -1e-6, -9.9999e-7, 4e-7, np.nan, np.inf,
+         -np.inf, 1e300, -1e-300, 123456.5, -0.0000015],
+        rng.normal(0.0, 1e-6, 200), rng.normal(0.0, 1e4, 200)])
+    for decimals in (6, 10):
+        assert _fixed_column(values, decimals) == [_fixed(float(x), decimals) for x in values]
