@@ -46,6 +46,7 @@ __all__ = [
     "MeshError",
     "check_mesh",
     "facet",
+    "frame_normals",
     "gore_face_index",
     "mesh_vertices",
     "revolve",
@@ -352,3 +353,56 @@ def check_mesh(mesh: trimesh.Trimesh, *, topology: bool = True) -> None:
         raise MeshError(f"manifold3d rejects the mesh: {status.name}")
     if solid.genus() != 0:
         raise MeshError(f"mesh genus is {solid.genus()}, not 0")
+
+
+def frame_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Vertex normals of new positions on a faces array that passed :func:`check_mesh`.
+
+    The geometry checks of ``check_mesh(mesh, topology=False)`` (finite
+    vertices, no degenerate face, volume > 0) and the normals trimesh's
+    ``Trimesh.vertex_normals`` gives (angle-weighted face normals), from the
+    same trimesh functions on the same arrays, so the same bits, without a
+    Trimesh and its cache: the triangles and their cross products are made
+    once for the check, the normals and the volume (the animation frames of
+    the USD scene, one per ascent shape).
+
+    Parameters
+    ----------
+    vertices : ndarray, shape (V, 3)
+        Vertex positions, m.
+    faces : ndarray of int, shape (F, 3)
+        Faces that passed the full :func:`check_mesh`.
+
+    Returns
+    -------
+    ndarray, shape (V, 3)
+        Unit vertex normals.
+    """
+    from trimesh import geometry, triangles
+    from trimesh.constants import tol
+
+    vertices = np.asarray(vertices, dtype=np.float64)
+    if len(faces) == 0:
+        raise MeshError("mesh has no faces")
+    if not np.all(np.isfinite(vertices)):
+        raise MeshError("mesh has non-finite vertices")
+    tri = vertices[faces]
+    crosses = triangles.cross(tri)
+    areas = triangles.area(crosses=crosses)
+    bad = ~triangles.nondegenerate(tri, areas=areas, height=tol.merge)
+    if bad.any():
+        first = np.flatnonzero(bad)[0]
+        raise MeshError(f"mesh has {int(bad.sum())} degenerate faces, first {first}")
+    # The signed volume: the tetrahedra on the origin, a . (b - a) x (c - b) = a . b x c.
+    volume = float(np.einsum("ij,ij->", tri[:, 0], crosses)) / 6.0
+    if not volume > 0.0:
+        raise MeshError(f"mesh volume is {volume!r} m^3, not > 0 (inside out?)")
+    unit, valid = triangles.normals(triangles=tri, crosses=crosses)
+    face_normals = unit
+    if not valid.all():  # as Trimesh.face_normals: zero for a face without a normal
+        face_normals = np.zeros((len(tri), 3), dtype=np.float64)
+        face_normals[valid] = unit
+    normals: np.ndarray = geometry.weighted_vertex_normals(
+        vertex_count=len(vertices), faces=faces, face_normals=face_normals,
+        face_angles=triangles.angles(tri))
+    return normals

@@ -41,11 +41,10 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
-import trimesh
 from pxr import Gf, Kind, Sdf, Usd, UsdGeom, UsdValidation, Vt
 
 from envelope.errors import BalloonError, InputError
-from envelope.mesh import MAX_SEGMENTS, check_mesh, gore_face_index, mesh_vertices, revolve
+from envelope.mesh import MAX_SEGMENTS, frame_normals, gore_face_index, mesh_vertices, revolve
 from envelope.profile import Meridian
 from envelope.scales import tension_per_tendon
 from envelope.validate import check_int, check_real
@@ -91,20 +90,21 @@ class _Shape:
     ) -> None:
         if faces is None:  # the design: fully checked (watertight, outward, manifold)
             mesh = revolve(meridian, segments)
+            verts, normals = mesh.vertices, mesh.vertex_normals
+            faces = mesh.faces
         else:  # a frame on the design's checked faces: only its geometry can fail
             verts = mesh_vertices(meridian, segments)
-            mesh = trimesh.Trimesh(verts, faces, process=False, validate=False)
-            check_mesh(mesh, topology=False)
+            normals = frame_normals(verts, faces)
         n, m = meridian.n_stations, segments
         station = np.concatenate([[0], np.repeat(np.arange(1, n - 1), m), [n - 1]])
-        self.faces = mesh.faces
-        self.points = np.asarray(mesh.vertices, dtype=np.float32)
-        self.normals = np.asarray(mesh.vertex_normals, dtype=np.float32)
+        self.faces = faces
+        self.points = np.asarray(verts, dtype=np.float32)
+        self.normals = np.asarray(normals, dtype=np.float32)
         load = tension_per_tendon(meridian.tension, n_gores)
         self.load = load[station]
         self.pressure = meridian.pressure[station]
         ring = 1 + np.arange(n - 2)[None, :] * m + (np.arange(n_gores) * (m // n_gores))[:, None]
-        ends = np.broadcast_to([[0, mesh.vertices.shape[0] - 1]], (n_gores, 2))
+        ends = np.broadcast_to([[0, verts.shape[0] - 1]], (n_gores, 2))
         idx = np.concatenate([ends[:, :1], ring, ends[:, 1:]], axis=1).ravel()
         self.curve_points = self.points[idx]
         self.curve_load = np.tile(load, n_gores)

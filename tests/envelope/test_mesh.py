@@ -14,6 +14,7 @@ from envelope.mesh import (
     MeshError,
     check_mesh,
     facet,
+    frame_normals,
     gore_face_index,
     revolve,
     sector_face_index,
@@ -259,3 +260,26 @@ def test_geometry_only_check_still_catches_bad_geometry(sphere_meridian):
     nan[4, 2] = np.nan
     with pytest.raises(MeshError, match="non-finite"):
         check_mesh(trimesh.Trimesh(nan, good.faces, process=False), topology=False)
+
+
+def test_frame_normals_are_trimesh_vertex_normals_and_check_the_geometry() -> None:
+    """A frame's normals are the bits of Trimesh.vertex_normals on the same arrays (the USD
+    scene's frames are unchanged), and the geometry checks of check_mesh(topology=False)
+    still fail a reversed, a degenerate or a non-finite frame."""
+    design = revolve(spheroid(), 40)
+    squashed = design.vertices * [1.0, 1.3, 0.7]  # another shape on the same faces
+    for verts in (design.vertices, squashed):
+        expected = trimesh.Trimesh(verts, design.faces, process=False).vertex_normals
+        assert np.array_equal(frame_normals(verts, design.faces), expected)
+    with pytest.raises(MeshError, match="volume"):
+        frame_normals(squashed, design.faces[:, ::-1])
+    flat = squashed.copy()
+    flat[1:41] = flat[1]  # the first ring collapsed to a point
+    with pytest.raises(MeshError, match="degenerate"):
+        frame_normals(flat, design.faces)
+    nan = squashed.copy()
+    nan[4, 2] = np.nan
+    with pytest.raises(MeshError, match="non-finite"):
+        frame_normals(nan, design.faces)
+    with pytest.raises(MeshError, match="no faces"):
+        frame_normals(squashed, design.faces[:0])
