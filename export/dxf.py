@@ -28,7 +28,7 @@ from __future__ import annotations
 import io
 import uuid
 from collections import OrderedDict
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import replace
 from datetime import datetime
 from typing import Any
@@ -36,8 +36,10 @@ from typing import Any
 import ezdxf
 import numpy as np
 from ezdxf.document import Drawing
+from ezdxf.entities.lwpolyline import LWPolylinePoints
 from ezdxf.enums import TextEntityAlignment
 from ezdxf.lldxf.tagwriter import TagWriter
+from ezdxf.lldxf.types import TAG_STRING_FORMAT
 from ezdxf.tools.juliandate import juliandate
 
 from envelope.errors import BalloonError, InputError
@@ -105,6 +107,37 @@ def _text(msp: Any, t: Text, scale: float) -> None:
     e.set_placement((t.x * scale, t.baseline * scale), align=TextEntityAlignment.LEFT)
 
 
+class _TextTag:
+    """Tags already written as DXF text: what a tag writer writes of them (``dxfstr``)."""
+
+    __slots__ = ("text",)
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+
+    def dxfstr(self) -> str:
+        return self.text
+
+
+class _BulkPoints(LWPolylinePoints):
+    """An LWPOLYLINE's vertices exported as one text: ``10``/``20`` tags of every point
+    (ezdxf's own tags, written as ezdxf writes them: ``%3d\n%s\n`` of each float) in
+    one string format, instead of two tag objects and a DXFVertex per point. Widths and
+    bulges, which ezdxf writes between the points, are not used here (all 0: ezdxf
+    skips them); with any, ezdxf's own export is used."""
+
+    __slots__ = ()
+
+    def dxftags(self) -> Iterator[Any]:
+        values = self.values
+        if values[:, 2:].any():
+            yield from super().dxftags()
+            return
+        flat = values[:, :2].ravel().tolist()  # Python floats: "%s" is their repr
+        yield _TextTag((TAG_STRING_FORMAT * 2 % (10, "%s", 20, "%s")) * len(values)
+                       % tuple(flat))
+
+
 def _polyline(msp: Any, points: np.ndarray, layer: str, closed: bool, r12: bool) -> None:
     """One polyline from all its points in one call (LWPOLYLINE, or POLYLINE in R12)."""
     if r12:
@@ -115,6 +148,7 @@ def _polyline(msp: Any, points: np.ndarray, layer: str, closed: bool, r12: bool)
         # bulge; the widths and bulge 0, as format="xy" appends them): ezdxf appends one
         # point at a time by concatenation, quadratic in the points (a gore has thousands).
         xy = np.asarray(points, dtype=np.float64)
+        e.lwpoints = _BulkPoints()
         e.lwpoints.set(np.column_stack([xy, np.zeros((len(xy), 3))]))
 
 

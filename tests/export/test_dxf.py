@@ -127,3 +127,28 @@ def test_not_a_pattern_raises_and_writes_nothing(tmp_path):
         dxf_text(SPHERE.meridian)  # type: ignore[arg-type]
     with pytest.raises(InputError, match="count"):
         dxf_text(cut_gores(SPHERE.meridian, count=2))
+
+
+def test_polyline_vertices_in_one_text_are_ezdxfs_own_export():
+    """The LWPOLYLINEs' vertices written as one text (export.dxf._BulkPoints) are the
+    bytes of ezdxf's per-point export of the same drawing; a bulge falls back to it."""
+    from ezdxf.entities.lwpolyline import LWPolylinePoints
+
+    from export.dxf import _BulkPoints, drawing_text, gore_document
+
+    p = make("lopsided")
+    doc = gore_document(p, DrawingInfo("test mission", "B", 920.0, 2))
+    polylines = doc.modelspace().query("LWPOLYLINE")
+    assert polylines and all(isinstance(e.lwpoints, _BulkPoints) for e in polylines)
+    bulk = drawing_text(doc, "key")
+    for e in polylines:
+        plain = LWPolylinePoints()
+        plain.set(e.lwpoints.values)
+        e.lwpoints = plain
+    assert drawing_text(doc, "key") == bulk
+    bulged = _BulkPoints()
+    bulged.set([[0.0, 0.0, 0.0, 0.0, 0.5], [1.25, -3e-7, 0.0, 0.0, 0.0]])
+    reference = LWPolylinePoints()
+    reference.set(bulged.values)
+    assert ([t.dxfstr() for t in bulged.dxftags()]
+            == [t.dxfstr() for t in reference.dxftags()])
