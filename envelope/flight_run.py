@@ -13,7 +13,6 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from . import atmosphere
 from .errors import ConvergenceError
@@ -124,6 +123,10 @@ class _Flight:
 def run(model: FlightModel, y0: np.ndarray, settings: Settings, ballast: BallastRule,
         balloon: SizedBalloon, progress: Callable[[float, float], None] | None) -> FlightResult:
     """Integrate a flight from ``y0`` at t = 0 to its end (see ``simulate_flight``)."""
+    # Here, not at the top: the mission schema imports this package, and a job that does
+    # not fly does not wait for scipy.integrate.
+    from scipy.integrate import solve_ivp
+
     fl = _Flight(model, settings, ballast)
     model.sun_up = model.sun_margin(0.0, y0) > 0.0
     end = settings.duration
