@@ -119,7 +119,7 @@ class _TextTag:
         return self.text
 
 
-class _BulkPoints(LWPolylinePoints):
+class _BulkPoints(LWPolylinePoints):  # type: ignore[misc]  # ezdxf is untyped here
     """An LWPOLYLINE's vertices exported as one text: ``10``/``20`` tags of every point
     (ezdxf's own tags, written as ezdxf writes them: ``%3d\n%s\n`` of each float) in
     one string format, instead of two tag objects and a DXFVertex per point. Widths and
