@@ -126,6 +126,45 @@ def _station_table(table: LoadTable) -> str:
             f"<tbody>\n{body}\n</tbody></table></div>")
 
 
+#: Table cells that markdown-it renders as themselves: no inline markup, nothing to escape.
+_PLAIN_CELL = re.compile(r"[A-Za-z0-9 .,:;=+\-/()'%^]*")
+_ALIGN = {"---": "", "---:": ' style="text-align:right"', ":---": ' style="text-align:left"',
+          ":---:": ' style="text-align:center"'}
+
+
+def _plain_table(text: str) -> str | None:
+    """``_MD.render(text)`` of a text that is one pipe table of plain cells (the summary
+    tables of loads.md), written directly; None for anything else (markdown-it renders it).
+    markdown-it's tokens per cell made these tables most of the page's time."""
+    lines = text.strip("\n").split("\n")
+    if len(lines) < 3:
+        return None
+    rows = []
+    for ln in lines:
+        if not (ln.startswith("|") and ln.endswith("|")):
+            return None
+        rows.append([c.strip(" ") for c in ln[1:-1].split("|")])
+    head, marks, body = rows[0], rows[1], rows[2:]
+    if (any(m not in _ALIGN for m in marks) or len(marks) != len(head)
+            or any(len(r) != len(head) for r in body)
+            or not all(_PLAIN_CELL.fullmatch(c) for r in (head, *body) for c in r)):
+        return None
+    styles = [_ALIGN[m] for m in marks]
+
+    def row(cells: list[str], tag: str) -> str:
+        return "<tr>\n" + "".join(f"<{tag}{a}>{c}</{tag}>\n"
+                                   for a, c in zip(styles, cells, strict=True)) + "</tr>\n"
+
+    return ("<table>\n<thead>\n" + row(head, "th") + "</thead>\n<tbody>\n"
+            + "".join(row(r, "td") for r in body) + "</tbody>\n</table>\n")
+
+
+def _render(text: str) -> str:
+    """``_MD.render(text)``, a plain table directly (:func:`_plain_table`)."""
+    table = _plain_table(text)
+    return _MD.render(text) if table is None else table
+
+
 def load_tables_html(loads_md: str, tables: Sequence[LoadTable]) -> str:
     """The load tables: ``loads.md`` with every shape's section folded, with its stations.
 
@@ -148,7 +187,7 @@ def load_tables_html(loads_md: str, tables: Sequence[LoadTable]) -> str:
     for text, table in zip(folded, tables, strict=True):
         heading, _, rest = text.partition("\n")
         out.append(f"<details><summary>{html.escape(heading.strip())}</summary>\n"
-                   f"{_MD.render(rest)}{_station_table(table)}</details>")
+                   f"{_render(rest)}{_station_table(table)}</details>")
     out.append("</section>")
     return "\n".join(out)
 

@@ -286,3 +286,22 @@ def test_a_long_ascent_is_shown_at_most_frames(sphere_meridian):
     pos = unpack(data["positions"], "<f4").reshape(MAX_FRAMES, data["nVertices"], 3)
     assert np.all(np.isfinite(pos))
     assert [f["tau"] for f in data["frames"]] == [1.0 + a for a in alts]
+
+
+def test_summary_tables_written_directly_are_markdown_its(job):
+    """The loads.md tables the page writes itself (export.html.page._plain_table) are
+    markdown-it's rendering of them; a table with markup or a ragged row is left to it."""
+    from export.html.page import _MD, _plain_table
+
+    _, out, _, _ = job
+    sections = re.split(r"(?m)^## ", (out / "loads.md").read_text(encoding="utf-8"))[1:]
+    assert len(sections) > 2
+    for section in sections:
+        rest = section.partition("\n")[2]
+        assert _plain_table(rest) == _MD.render(rest)
+    aligned = "| a | b | c | d |\n|---|---:|:---|:---:|\n| 1 | -2.5e+05 | m^2 | (x) |\n"
+    assert _plain_table(aligned) == _MD.render(aligned)
+    for other in ("| a | b |\n|---|---|\n| x & y | 1 |\n", "| a |\n|---|\n| *x* |\n",
+                  "| a | b |\n|---|---|\n| 1 | 2 |\n| 3 |\n", "| a |\n|---|\n",
+                  "text\n\n| a |\n|---|\n| 1 |\n", "| a |\n|-|\n| 1 |\n"):
+        assert _plain_table(other) is None
