@@ -50,7 +50,12 @@ def _f(v: float) -> str:
 
 
 def _points(xy: np.ndarray) -> str:
-    return " ".join(f"{_f(x)},{_f(-y)}" for x, y in xy)
+    """``x,-y`` of every point by :func:`_f`: a format call per number, then the negative
+    zeros (whole numbers "-0.000": with 3 decimals no other number holds that text)."""
+    a = np.asarray(xy, dtype=np.float64)
+    fmt = "{:.3f}".format
+    xs, ys = map(fmt, a[:, 0].tolist()), map(fmt, (-a[:, 1]).tolist())
+    return " ".join([f"{x},{y}" for x, y in zip(xs, ys, strict=True)]).replace("-0.000", "0.000")
 
 
 def svg_text(pattern: GorePattern, info: DrawingInfo | None = None, *,

@@ -65,3 +65,16 @@ def test_bad_options_raise(kw, word):
         svg_text(p, **kw)
     with pytest.raises(InputError, match="not a GorePattern"):
         svg_text(None)  # type: ignore[arg-type]
+
+
+def test_points_text_is_each_numbers_own():
+    """The points written at once (export.svg._points) are each number by _f: negative
+    zeros, values that round to them, large and negative values."""
+    from export.svg import _f, _points
+
+    rng = np.random.default_rng(3)
+    xy = np.concatenate([
+        [[0.0, -0.0], [-0.0, 0.0], [-4e-4, 4e-4], [-5e-4, 5e-4], [-5.0001e-4, 4.9999e-4],
+         [-100.0, 100.0], [-10.0004, 1e6], [123.4565, -0.0004]],
+        rng.normal(0.0, 1e-3, (200, 2)), rng.normal(0.0, 1e3, (200, 2))])
+    assert _points(xy) == " ".join(f"{_f(x)},{_f(-y)}" for x, y in xy)
