@@ -305,3 +305,36 @@ def test_summary_tables_written_directly_are_markdown_its(job):
                   "| a | b |\n|---|---|\n| 1 | 2 |\n| 3 |\n", "| a |\n|---|\n",
                   "text\n\n| a |\n|---|\n| 1 |\n", "| a |\n|-|\n| 1 |\n"):
         assert _plain_table(other) is None
+
+
+def test_inline_svg_drops_what_the_regular_expressions_drop():
+    """The metadata and namespace declarations found by their words
+    (export.html.svg_inline._drop_spaced) go as the expressions ``\\s*<metadata>.*?</metadata>``
+    and ``\\s+xmlns(:\\w+)?="[^"]*"`` take them, on a matplotlib SVG and on odd texts."""
+    import io
+
+    from matplotlib.figure import Figure
+
+    from export.html.svg_inline import _dropped
+
+    fig = Figure(figsize=(2, 2))
+    fig.add_subplot().plot([0, 1], [1, 0], label="a")
+    buf = io.StringIO()
+    fig.savefig(buf, format="svg")
+    reference = (re.compile(r"<\?xml[^>]*\?>\s*"), re.compile(r"<!DOCTYPE[^>]*>\s*"),
+                 re.compile(r"\s*<metadata>.*?</metadata>", re.S),
+                 re.compile(r'\s+xmlns(:\w+)?="[^"]*"'))
+
+    def by_expressions(text: str) -> str:
+        for pattern in reference:
+            text = pattern.sub("", text)
+        return text
+
+    texts = [buf.getvalue(),
+             '<svg xmlns="a"  xmlns:x="b">\n <metadata>x</metadata>\u2003<metadata>y</metadata>',
+             'axmlns="1" \txmlns:b="2"xmlns="3" xmlns="a xmlns="b" <metadata> no end',
+             ' xmlns:="x" xmlns:a1="y" xmlns', '<metadata></metadata>  <metadata>b</metadata>']
+    assert "<metadata>" in texts[0] and "xmlns" in texts[0]
+    for text in texts:
+        assert _dropped(text) == by_expressions(text)
+    assert "<metadata>" not in _dropped(texts[0]) and "xmlns" not in _dropped(texts[0])
