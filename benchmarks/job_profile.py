@@ -27,8 +27,9 @@ from typing import Any
 
 from .common import environment, environment_line, markdown_table
 
-#: The figures' modules: imported by the job's figure worker (balloon.figures), not here.
-FIGURE_MODULES = ("export.plots:",)
+#: Modules the job does not import in this process: the figures' (the figure worker,
+#: balloon.figures, imports them) and the flight's files (matplotlib, only with ``--fly``).
+FIGURE_MODULES = ("export.plots:", "export.flight_files:")
 
 
 def _cpu() -> float:
