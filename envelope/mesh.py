@@ -322,12 +322,11 @@ def check_mesh(mesh: trimesh.Trimesh, *, topology: bool = True) -> None:
     if bad.any():
         first = np.flatnonzero(bad)[0]
         raise MeshError(f"mesh has {int(bad.sum())} degenerate faces, first {first}")
+    # The signed volume alone (the tetrahedra on the origin, a . (b - a) x (c - b) = a . b x c,
+    # from the triangles and cross products trimesh cached for the areas): its mesh.volume
+    # computes the whole mass properties, inertia included.
+    volume = float(np.einsum("ij,ij->", mesh.triangles[:, 0], mesh.triangles_cross)) / 6.0
     if not topology:
-        # The signed volume alone (sum of the tetrahedra on the origin): trimesh's
-        # mesh.volume computes the whole mass properties, inertia included, and was
-        # most of the time of the USD scene's ascent frames.
-        tri = np.asarray(mesh.vertices, dtype=np.float64)[mesh.faces]
-        volume = float(np.einsum("ij,ij->", tri[:, 0], np.cross(tri[:, 1], tri[:, 2]))) / 6.0
         if not volume > 0.0:
             raise MeshError(f"mesh volume is {volume!r} m^3, not > 0 (inside out?)")
         return
@@ -338,8 +337,8 @@ def check_mesh(mesh: trimesh.Trimesh, *, topology: bool = True) -> None:
         raise MeshError("mesh is not watertight")
     if not mesh.is_winding_consistent:
         raise MeshError("mesh winding is not consistent")
-    if not mesh.volume > 0.0:
-        raise MeshError(f"mesh volume is {mesh.volume!r} m^3, not > 0 (inside out?)")
+    if not volume > 0.0:
+        raise MeshError(f"mesh volume is {volume!r} m^3, not > 0 (inside out?)")
     import manifold3d
 
     solid = manifold3d.Manifold(
