@@ -44,7 +44,7 @@ def performance_png(chart: PerformanceChart, title: str = "", fmt: Formats = "pn
     """
     from matplotlib.figure import Figure  # matplotlib: only for the figures
 
-    from export.plots import _margins, _png
+    from export.plots import _margins, _plain_log_ticks, _png
     fig = Figure(figsize=(7.2, 4.8))
     ax = fig.add_subplot()
     ax.semilogx(chart.payload, chart.altitude / 1000.0, color="#0033cc", lw=1.4, marker=".",
@@ -55,6 +55,7 @@ def performance_png(chart: PerformanceChart, title: str = "", fmt: Formats = "pn
             label=f"design: {chart.payload[i]:g} kg at {chart.altitude[i] / 1000:.2f} km")
     ax.axhline(chart.launch_altitude / 1000.0, color="0.5", lw=0.6, ls=":",
                label="launch site")
+    _plain_log_ticks(ax.xaxis)
     ax.set_xlabel("suspended load m (kg)")
     ax.set_ylabel("float altitude (km)")
     name = f": {title}" if title else ""
@@ -72,7 +73,7 @@ def ascent_png(states: Sequence[AscentState], lift: FreeLift, fmt: Formats = "pn
     """Gas volume against altitude, the full and float altitudes marked (PNG or SVG)."""
     from matplotlib.figure import Figure
 
-    from export.plots import _margins, _png
+    from export.plots import _margins, _plain_log_ticks, _png
     fig = Figure(figsize=(7.2, 4.4))
     ax = fig.add_subplot()
     h = np.array([s.altitude for s in states])
@@ -88,6 +89,7 @@ def ascent_png(states: Sequence[AscentState], lift: FreeLift, fmt: Formats = "pn
                label=f"full at {lift.full_altitude / 1000:.2f} km (free lift {lift.free_lift:g})")
     ax.axhline(h[-1], color="0.3", lw=0.8, ls=":", label=f"float {h[-1]:.2f} km")
     ax.set_xscale("log")
+    _plain_log_ticks(ax.xaxis)
     ax.set_xlabel("V / V_design")
     ax.set_ylabel("altitude (km)")
     ax.set_title("Ascent: the gas bubble fills the design volume at the full altitude")

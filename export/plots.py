@@ -7,6 +7,7 @@ caller atomically), so nothing here touches pyplot's global state or a display.
 from __future__ import annotations
 
 import io
+import re
 from collections.abc import Iterator, Sequence
 from typing import Any
 
@@ -14,7 +15,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import numpy as np  # noqa: E402
+from matplotlib.axis import Axis  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.ticker import LogFormatterSciNotation  # noqa: E402
 
 from envelope.loads import LoadTable  # noqa: E402
 from envelope.scales import Scales  # noqa: E402
@@ -44,6 +47,38 @@ def _png(fig: Figure, fmt: Formats = "png") -> Any:
     else:
         fig.savefig(buf, format="png", dpi=_DPI, metadata={"Software": None})
     return buf.getvalue()
+
+
+_SUPERSCRIPT = str.maketrans("0123456789-", "\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077"
+                             "\u2078\u2079\u207b")
+_MATH_LABEL = re.compile(r"\$\\mathdefault\{(.*)\}\$")
+_POWER = re.compile(r"\^\{(-?[0-9]+)\}")
+
+
+class _PlainLogFormatter(LogFormatterSciNotation):
+    """Log-axis tick labels as matplotlib writes them (10^2, 2x10^-1), in plain text.
+
+    The same labels as :class:`matplotlib.ticker.LogFormatterSciNotation`, with
+    the power in Unicode superscript digits (10\u00b2) instead of mathtext:
+    mathtext parses each label (pyparsing) in each renderer, a tenth of the
+    figures' cost. A label this cannot write (none on these axes) stays mathtext.
+    """
+
+    def __call__(self, x: float, pos: int | None = None) -> str:
+        label = super().__call__(x, pos)
+        m = _MATH_LABEL.fullmatch(label)
+        if m is None:
+            return label
+        plain = _POWER.sub(lambda p: p.group(1).translate(_SUPERSCRIPT),
+                           m.group(1).replace("\\times", "\u00d7"))
+        return label if any(c in plain for c in "\\${}^_") else plain
+
+
+def _plain_log_ticks(axis: Axis) -> None:
+    """Plain-text tick labels on a log axis (:class:`_PlainLogFormatter`); call after
+    ``set_*scale("log")``, which sets the formatters."""
+    axis.set_major_formatter(_PlainLogFormatter())
+    axis.set_minor_formatter(_PlainLogFormatter(labelOnlyBase=False))
 
 
 def _margins(fig: Figure, left: float, right: float, bottom: float, top: float) -> None:
@@ -185,6 +220,7 @@ def stress_figure(tables: Sequence[LoadTable], labels: Sequence[str],
     if strength is not None:
         ax_load.axhline(strength, color="k", lw=0.8, ls="--", label=f"tape strength {strength:g} N")
     ax_stress.set_yscale("log")
+    _plain_log_ticks(ax_stress.yaxis)
     ax_load.set_ylabel(f"load per tape (N), {tables[0].n_tendons} tapes")
     ax_stress.set_ylabel("film stress (MPa)")
     ax_stress.set_xlabel("arc length from the base fitting, s (m)")
