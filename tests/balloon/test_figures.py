@@ -105,3 +105,21 @@ def test_a_daemon_process_which_may_not_fork_draws_its_figures_itself(mission, t
     assert proc.exitcode == 0
     want = _files(run_job(mission, tmp_path / "here", html=False, background_figures=False))
     assert got == want
+
+
+def test_the_jobs_figures_use_no_mathtext(mission, tmp_path, monkeypatch):
+    """Log axes (stress, ascent, performance) are labelled in plain text: mathtext parses
+    each label with pyparsing in each renderer, a twelfth of the figures' time."""
+    import matplotlib.mathtext as mathtext
+
+    parsed: list[str] = []
+    real = mathtext.MathTextParser.parse
+
+    def recording(self, s, *args, **kwargs):
+        parsed.append(s)
+        return real(self, s, *args, **kwargs)
+
+    monkeypatch.setattr(mathtext.MathTextParser, "parse", recording)
+    result = run_job(mission, tmp_path / "plain", background_figures=False)
+    assert {"stress.png", "ascent.png", "performance.png"} <= {p.name for p in result.files}
+    assert parsed == []
