@@ -41,7 +41,7 @@ t0 = time.process_time()
 from export import exporter, serialise
 for n in ("profiles_png", "ascent_png"):
     exporter(n)  # as the worker's warm-up: matplotlib and the figure modules
-out = {"import matplotlib": time.process_time() - t0}
+out = {"imports (numpy, export, matplotlib)": time.process_time() - t0}
 with open(sys.argv[1], "rb") as f:
     requests = pickle.load(f)
 for name, (product, args, options) in requests.items():
@@ -113,7 +113,7 @@ def report(r: dict[str, Any]) -> str:
         m = r[formats]
         b, a = m["before"], m["after"]
         rows: list[list[Any]] = [[fig, b[fig], a[fig], a[fig] / b[fig]] for fig in b]
-        sb, sa = (sum(v for k, v in m.items() if k != "import matplotlib") for m in (b, a))
+        sb, sa = (sum(v for k, v in m.items() if not k.startswith("imports")) for m in (b, a))
         rows.append(["all figures (no import)", sb, sa, sa / sb])
         lines += [f"{title}, CPU s (spin {m['spin']:.2f} s):", "",
                   markdown_table(["figure", "before", "after", "after / before"], rows), ""]
