@@ -75,16 +75,16 @@ def _film_modulus(text: str | None, mission: Mission) -> float:
 
 def _safety_line(c: FeaComparison, mission: Mission) -> str | None:
     """The safety factors at float by both methods (middle of the meridian), or None."""
+    from ..fea import float_film
+
     parts = []
     peaks = c.peaks()
     strength = mission.tapes.strength if mission.tapes is not None else None
-    if strength is not None:
+    if strength is not None and min(peaks["tape_force"]) > 0.0:
         fe, model = peaks["tape_force"]
         parts.append(f"tape {strength / fe:.2f} FE, {strength / model:.2f} model")
-    from ..fea import float_film
-
     film = float_film(mission)
-    if film is not None:
+    if film is not None and min(peaks["film_stress"]) > 0.0:
         fe, model = peaks["film_stress"]
         parts.append(f"film {film[2] / fe:.2f} FE, {film[2] / model:.2f} model (largest "
                      f"principal stress {fe / 1e6:.3g} and {model / 1e6:.3g} MPa against "
