@@ -25,13 +25,11 @@ import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from envelope.atmosphere import G0, air_temperature
 from envelope.errors import ConvergenceError, InputError
-from envelope.film import FilmTable
 from envelope.lobe import lobe_radius
 from envelope.profile import readonly
 from envelope.sizing import SizedBalloon
@@ -48,9 +46,6 @@ from export.ccx_results import CcxResults, read_dat
 from export.fe_deck import fe_deck
 from gores.fe_mesh import ACROSS, ALONG, FILM_POISSON, GoreMesh, gore_mesh
 from gores.result import GorePattern
-
-if TYPE_CHECKING:
-    from .mission import Mission
 
 #: Default wall time of one ccx run, s, and the threads it may use.
 TIMEOUT, THREADS = 600.0, 1
@@ -203,29 +198,29 @@ class FeaOutcome:
     message: str
 
 
-def float_film(mission: Mission) -> tuple[float, float, float] | None:
-    """The film at float: (air temperature K, modulus Pa, strength Pa) of the mission's
-    ``envelope.film_table`` at the float altitude's 1976 air temperature; None without a table."""
-    rows = mission.envelope.film_table
-    if not rows:
+def float_film(balloon: SizedBalloon) -> tuple[float, float, float] | None:
+    """The film at float: (air temperature K, modulus Pa, strength Pa) of the build's film
+    table at the float altitude's 1976 air temperature (the stress model's film temperature
+    without a flight); None without a film table or a float altitude."""
+    table = balloon.build.film_table if balloon.build is not None else None
+    if table is None or balloon.float_altitude is None:
         return None
-    table = FilmTable(tuple((r.temperature, r.modulus, r.strength) for r in rows))
-    t = float(air_temperature(mission.float.altitude))
+    t = float(air_temperature(balloon.float_altitude))
     return t, table.modulus(t), table.strength(t)
 
 
-def float_film_modulus(mission: Mission) -> float:
+def float_film_modulus(balloon: SizedBalloon) -> float:
     """The deck's default film modulus, Pa: :func:`float_film`'s.
 
     Raises
     ------
     InputError
-        The mission has no ``envelope.film_table``.
+        The build has no film table.
     """
-    film = float_film(mission)
+    film = float_film(balloon)
     if film is None:
-        raise InputError("the mission has no envelope.film_table: the FE check needs the "
-                         "film's modulus", key="envelope.film_table")
+        raise InputError("the balloon's build has no film table: the FE check needs the "
+                         "film's modulus", key="film_table")
     return film[1]
 
 
@@ -288,13 +283,9 @@ def _fe_stations(mesh: GoreMesh, res: CcxResults) -> dict[str, np.ndarray]:
            "film_hoop": s_h.reshape(bands, mesh.across).mean(axis=1),
            "film_principal": principal.reshape(bands, mesh.across).max(axis=1)}
     out.update(_lobe_kinematics(mesh, x))
-    if mesh.tape_stiffness is None:
-        out["tape_force"] = np.zeros(bands)
-    else:
-        l0 = np.linalg.norm(np.diff(mesh.nodes[mesh.tapes], axis=1)[:, 0], axis=1)
-        l1 = np.linalg.norm(np.diff(x[mesh.tapes], axis=1)[:, 0], axis=1)
-        f = mesh.tape_stiffness * (l1 / l0 - 1.0)
-        out["tape_force"] = f.reshape(2, bands).mean(axis=0)
+    # The seams are the tapes' lines: a tape's force is its stretch times EA.
+    ea = mesh.tape_stiffness
+    out["tape_force"] = np.zeros(bands) if ea is None else ea * out["tape_strain"]
     return out
 
 
@@ -330,13 +321,11 @@ def _lobe_kinematics(mesh: GoreMesh, x: np.ndarray) -> dict[str, np.ndarray]:
 
 
 def _curvature(balloon: SizedBalloon, s: np.ndarray) -> np.ndarray:
-    """|d theta/d s| of the design shape at arc lengths ``s`` (m), 1/m (central differences)."""
-    lam = balloon.length_scale
-    h = 1e-4 * balloon.meridian_length
-    lo = np.clip(s - h, 0.0, balloon.meridian_length)
-    hi = np.clip(s + h, 0.0, balloon.meridian_length)
-    dtheta = balloon.design.sample(hi / lam).theta - balloon.design.sample(lo / lam).theta
-    return np.asarray(np.abs(dtheta) / (hi - lo))
+    """|d theta/d s| of the design shape at arc lengths ``s`` (m), 1/m: the derivative of
+    its theta polynomial in ``t = s/l``, over the meridian's length l."""
+    length = balloon.meridian_length
+    slope = balloon.design.polynomials.derivative()(np.asarray(s) / length)[:, 0]
+    return np.asarray(np.abs(slope) / length)
 
 
 def compare(balloon: SizedBalloon, mesh: GoreMesh, res: CcxResults,

@@ -83,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
             continue
         b = size_mission(mission)
         g = cut_mission_gores(mission, b)
-        e_film = float_film_modulus(mission)
+        e_film = float_film_modulus(b)
         for k in args.stiffer:
             ea = None if mission.tapes is None else k * mission.tapes.stiffness
             for d in args.density:

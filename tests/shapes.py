@@ -23,6 +23,7 @@ from envelope.loads import load_table, load_tables
 from envelope.profile import Meridian
 from envelope.sizing import AscentState, SizedBalloon, ascent_states, size_balloon
 from gores import GorePattern, cut_gores
+from gores.fe_mesh import gore_mesh
 
 # -- synthetic meridians with an exact r(s) -------------------------------------------------------
 
@@ -194,8 +195,6 @@ def fe_balloon(tapes: bool) -> tuple[SizedBalloon, GorePattern]:
 
 def fe_mesh(bg: tuple[SizedBalloon, GorePattern], **kw):
     """The gore mesh of :func:`fe_balloon` at E = 0.3 GPa and (with tapes) EA = 20 kN."""
-    from gores.fe_mesh import gore_mesh
-
     balloon, gores = bg
     ea = 2.0e4 if balloon.build is not None and balloon.build.has_tapes else None
     return gore_mesh(balloon, gores, film_modulus=3.0e8, tape_stiffness=ea, **kw)

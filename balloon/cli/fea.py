@@ -17,6 +17,8 @@ from ._common import number
 HELP = "finite-element check of the float stresses (CalculiX deck, run, comparison)"
 
 if TYPE_CHECKING:
+    from envelope.sizing import SizedBalloon
+
     from ..fea import FeaComparison
     from ..mission import Mission
 
@@ -58,22 +60,19 @@ def _whole(name: str, text: str | None, default: int, low: int, high: int) -> in
     return int(v)
 
 
-def _film_modulus(text: str | None, mission: Mission) -> float:
-    """``--film-modulus``, or the film table's modulus at the float altitude's air temperature."""
+def _film_modulus(text: str | None, mission: Mission) -> float | None:
+    """``--film-modulus`` (Pa), or None to take the film table's at float (checked present)."""
     from envelope.errors import InputError
-
-    from ..fea import float_film
 
     if text is not None:
         return number("--film-modulus", text, 1.0, 1e12)
-    film = float_film(mission)
-    if film is None:
+    if not mission.envelope.film_table:
         raise InputError("--film-modulus is needed: the mission has no envelope.film_table; "
                          "allowed range [1, 1e12] Pa")
-    return film[1]
+    return None
 
 
-def _safety_line(c: FeaComparison, mission: Mission) -> str | None:
+def _safety_line(c: FeaComparison, mission: Mission, balloon: SizedBalloon) -> str | None:
     """The safety factors at float by both methods (middle of the meridian), or None."""
     from ..fea import float_film
 
@@ -83,7 +82,7 @@ def _safety_line(c: FeaComparison, mission: Mission) -> str | None:
     if strength is not None and min(peaks["tape_force"]) > 0.0:
         fe, model = peaks["tape_force"]
         parts.append(f"tape {strength / fe:.2f} FE, {strength / model:.2f} model")
-    film = float_film(mission)
+    film = float_film(balloon)
     if film is not None and min(peaks["film_stress"]) > 0.0:
         fe, model = peaks["film_stress"]
         parts.append(f"film {film[2] / fe:.2f} FE, {film[2] / model:.2f} model (largest "
@@ -98,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
     from gores.fe_mesh import ACROSS, ALONG
 
     from ..atomic import check_output, write_files
-    from ..fea import fea_check
+    from ..fea import fea_check, float_film_modulus
     from ..mission import load_mission
     from ..pipeline import cut_mission_gores, size_mission
 
@@ -122,6 +121,8 @@ def run(args: argparse.Namespace) -> int:
     check_output(args.out)
     balloon = size_mission(mission)
     gores = cut_mission_gores(mission, balloon)
+    if modulus is None:
+        modulus = float_film_modulus(balloon)
     outcome = fea_check(balloon, gores, film_modulus=modulus, tape_stiffness=stiffness,
                         film_poisson=poisson, across=across, along=along, grading=grading,
                         title=mission.name, timeout=timeout, threads=threads)
@@ -141,7 +142,7 @@ def run(args: argparse.Namespace) -> int:
             c.s, c.middle, fe, model, title=f"{mission.name}: FE check at float")
     files = write_files(args.out, products, create=True)
     print(f"{mission.name}: {outcome.message}; {', '.join(str(f) for f in files)}")
-    line = _safety_line(c, mission) if c is not None else None
+    line = _safety_line(c, mission, balloon) if c is not None else None
     if line is not None:
         print(f"{mission.name}: {line}")
     return 0

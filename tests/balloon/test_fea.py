@@ -33,7 +33,7 @@ CCX = shutil.which("ccx")
 needs_ccx = pytest.mark.skipif(CCX is None, reason="ccx (CalculiX) is not on PATH")
 #: The deck's defaults for capped.toml: the film table's modulus at the float air
 #: temperature (242.6 K) and tapes.stiffness.
-E_FILM = float_film_modulus(load_mission(EXAMPLES / "capped.toml"))
+E_FILM = float_film_modulus(size_mission(load_mission(EXAMPLES / "capped.toml")))
 EA_TAPE = load_mission(EXAMPLES / "capped.toml").tapes.stiffness
 #: How much stiffer the stiff runs are.
 STIFFER = 5.0
