@@ -38,7 +38,6 @@ import csv
 import io
 import json
 import math
-import re
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -209,18 +208,12 @@ def _plain(v: Any) -> Any:
     return no_negative_zero(x) if math.isfinite(x) else None
 
 
-def _table_object(t: LoadTable, columns: list[np.ndarray] | None = None) -> dict[str, Any]:
-    """The table's JSON object; with ``columns``, its float columns are appended there and
-    stand in the object as marks (:func:`load_tables_json` writes them in)."""
-    out: dict[str, Any] = {}
-    for f in t.column_fields:
-        values = np.asarray(getattr(t, f))
-        if columns is not None and values.dtype == np.float64 and values.ndim == 1:
-            out[_name(f)] = f"{_COLUMN_MARK}{len(columns)}@@"
-            columns.append(values)
-        else:
-            out[_name(f)] = [_plain(x) for x in values.tolist()]
-    return {"summary": {k: _plain(v) for k, v in t.summary().items()}, "columns": out}
+def _table_object(t: LoadTable) -> dict[str, Any]:
+    return {
+        "summary": {k: _plain(v) for k, v in t.summary().items()},
+        "columns": {_name(f): [_plain(x) for x in getattr(t, f).tolist()]
+                    for f in t.column_fields},
+    }
 
 
 def load_tables_json(design_table: LoadTable, ascent_tables: Sequence[LoadTable] = ()) -> str:
@@ -238,41 +231,14 @@ def load_tables_json(design_table: LoadTable, ascent_tables: Sequence[LoadTable]
     str
         Indented JSON ending in a newline, keys in a fixed order, no NaN.
     """
-    design = _check_table(design_table, "design_table")
-    ascent = [_check_table(t, f"ascent_tables[{i}]") for i, t in enumerate(ascent_tables)]
-    columns: list[np.ndarray] = []
-    doc = {"format": "balloon-load-tables", "version": 1,
-           "design": _table_object(design, columns),
-           "ascent": [_table_object(t, columns) for t in ascent]}
-    text = json.dumps(doc, indent=2, allow_nan=False)
-    if text.count(_COLUMN_MARK) != len(columns):  # a summary text holds the mark: no shortcut
-        doc = {"format": "balloon-load-tables", "version": 1, "design": _table_object(design),
-               "ascent": [_table_object(t) for t in ascent]}
-        return json.dumps(doc, indent=2, allow_nan=False) + "\n"
-    return _COLUMN_FIELD.sub(lambda m: m.group(1) + _json_floats(
-        columns[int(m.group(2))], len(m.group(1)) - len(m.group(1).lstrip(" "))), text) + "\n"
-
-
-#: What stands for a column in the JSON text until its numbers are written in.
-_COLUMN_MARK = "@@load-table-column-"
-_COLUMN_FIELD = re.compile(r'(?m)^( *"[^"\n]*": )"' + _COLUMN_MARK + r'(\d+)@@"')
-
-
-def _json_floats(values: np.ndarray, indent: int) -> str:
-    """``values`` as ``json.dumps(..., indent=2)`` writes a list of them as a value on a line
-    indented ``indent`` spaces (each :func:`_plain`: a float's repr, -0.0 as 0.0, NaN and
-    infinities null), by json's C encoder instead of its Python loop (which an indent
-    takes)."""
-    if len(values) == 0:
-        return "[]"
-    x = np.asarray(values, dtype=np.float64) + 0.0  # no -0.0
-    items: list[float | None] = x.tolist()
-    for i in np.flatnonzero(~np.isfinite(x)).tolist():
-        items[i] = None
-    inner = "\n" + " " * (indent + 2)
-    # Without an indent json uses its C encoder, whose floats are float.__repr__ as well.
-    flat = json.dumps(items, separators=("," + inner, ": "), allow_nan=False)
-    return "[" + inner + flat[1:-1] + "\n" + " " * indent + "]"
+    doc = {
+        "format": "balloon-load-tables",
+        "version": 1,
+        "design": _table_object(_check_table(design_table, "design_table")),
+        "ascent": [_table_object(_check_table(t, f"ascent_tables[{i}]"))
+                   for i, t in enumerate(ascent_tables)],
+    }
+    return json.dumps(doc, indent=2, allow_nan=False) + "\n"
 
 
 def _md_number(v: Any) -> str:

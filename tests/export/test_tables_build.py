@@ -77,29 +77,3 @@ def test_markdown_states_the_critical_figures():
     assert "Smallest film safety factor" in text and "Film temperature" in text
     assert "Min tape safety factor" in text  # a column of the ascent table
     assert "nan" not in text.lower()
-
-
-def test_json_columns_written_in_are_the_encoders_own_text():
-    """loads.json's columns written into the text (export.tables._json_floats) are what
-    json.dumps(indent=2) writes of the plain lists: the nulls of the build columns, a -0.0,
-    an infinity, no ascent; a summary text holding the stand-in mark takes the encoder's
-    own way."""
-    import dataclasses
-
-    from export.tables import _COLUMN_MARK, _table_object
-
-    _, _, design, tables = capped()
-    r = design.r.copy()
-    r[1], r[2] = -0.0, math.inf
-    odd = dataclasses.replace(design, r=r)
-
-    def reference(d, ascent):
-        doc = {"format": "balloon-load-tables", "version": 1, "design": _table_object(d),
-               "ascent": [_table_object(t) for t in ascent]}
-        return json.dumps(doc, indent=2, allow_nan=False) + "\n"
-
-    for d, ascent in ((design, tables), (odd, tables[:2]), (odd, [])):
-        assert load_tables_json(d, ascent) == reference(d, ascent)
-    marked = dataclasses.replace(design)  # a copy whose summary is replaced
-    object.__setattr__(marked, "summary", lambda: {"note": _COLUMN_MARK + "0@@"})
-    assert load_tables_json(marked) == reference(marked, [])
