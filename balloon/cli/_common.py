@@ -6,6 +6,7 @@ Only the standard library is imported at module level (see :mod:`balloon.cli`).
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
@@ -38,6 +39,10 @@ def number(name: str, text: str, low: float, high: float) -> float:
     except ValueError:
         raise InputError(f"{name} = {text.strip()!r} is not a number; allowed range "
                          f"[{low:g}, {high:g}]") from None
+    if math.isinf(value) and "inf" not in text.lower():
+        # A finite numeral too large for a float (a 400-digit integer): name what was typed.
+        shown = text.strip() if len(text.strip()) <= 24 else text.strip()[:20] + "..."
+        raise InputError(f"{name} = {shown} is out of range; allowed range [{low:g}, {high:g}]")
     return check_real(name, value, low, high)
 
 

@@ -107,7 +107,7 @@ SHAPE_CASES = [
     pytest.param(["--sigma=-1e-3"], _sigma("-0.001", OUT), id="sigma=-1e-3"),
     pytest.param(["--sigma", "nan"], _sigma("nan", NOT_FINITE), id="sigma=nan"),
     pytest.param(["--sigma", "inf"], _sigma("inf", NOT_FINITE), id="sigma=inf"),
-    pytest.param(["--sigma", "1e400"], _sigma("inf", NOT_FINITE), id="sigma=1e400"),
+    pytest.param(["--sigma", "1e400"], _sigma("1e400", OUT), id="sigma=1e400"),
     pytest.param(["--sigma", "4.5"], _sigma("4.5", OUT), id="sigma=4.5-too-large"),
     pytest.param(["--sigma", "9"], _sigma("9.0", OUT), id="sigma=9"),
     pytest.param(["--sigma", "1e6"], _sigma("1000000.0", OUT), id="sigma=1e6"),

@@ -52,7 +52,8 @@ def test_a_failing_ccx_is_exit_3_with_its_messages_and_writes_nothing(monkeypatc
     (["--film-modulus", "3e8", "--tape-stiffness", "-5"], "--tape-stiffness"),
     (["--film-modulus", "3e8", "--tape-stiffness", "2e4", "--across", "3"], "across"),
     (["--film-modulus", "3e8", "--tape-stiffness", "2e4", "--timeout", "0"], "--timeout"),
-    (["--grading", "0.5"], "--grading"), (["--grading", "nan"], "--grading")])
+    (["--grading", "0.5"], "--grading"), (["--grading", "nan"], "--grading"),
+    (["--grading", "9" * 400], "--grading = 99999999999999999999... is out of range")])
 def test_bad_input_is_exit_2_naming_the_value(tmp_path, capsys, argv, word):
     out = tmp_path / "out"
     code, _, err = run_cli(["fea", CAPPED, "--out", str(out), *argv], capsys)
